@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 
 import numpy as np
@@ -25,10 +26,14 @@ def _emit(name: str, value: float, unit: str) -> None:
 
 
 def _rate(stage: dem.Stage, material: MaterialParams, params: DEMParams, n_steps: int) -> float:
+    """Best of three timed runs (the least disturbed by other work on the machine)."""
     dem.run(stage.grains, stage.walls, stage.contacts, material, params, 10)  # compile, warm
-    t0 = time.perf_counter()
-    dem.run(stage.grains, stage.walls, stage.contacts, material, params, n_steps)
-    return stage.grains.count * n_steps / (time.perf_counter() - t0)
+    best = math.inf
+    for _ in range(3):
+        t0 = time.perf_counter()
+        dem.run(stage.grains, stage.walls, stage.contacts, material, params, n_steps)
+        best = min(best, time.perf_counter() - t0)
+    return stage.grains.count * n_steps / best
 
 
 def main() -> None:

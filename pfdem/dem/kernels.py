@@ -53,8 +53,9 @@ OK, NOT_FINITE = 0, 1
 def _support(shape, g, dx, dy, k):
     """Index of the vertex of grain g farthest along the body-frame direction (dx, dy).
 
-    Hill climbing from vertex k (k < 0: full scan, for a new pair); it stops at the first
-    vertex whose two neighbours are not farther, which is exact for convex outlines.
+    Hill climbing from vertex k (k < 0: full scan, for a new pair): the common case, k still
+    the support, costs three dot products and one branch; otherwise it climbs towards the
+    farther neighbour until the next vertex is not farther, which is exact for convex outlines.
     """
     nv = shape.shape[1]
     if k < 0:
@@ -64,21 +65,23 @@ def _support(shape, g, dx, dy, k):
             if v > best:
                 best, k = v, m
         return k
-    best = shape[g, k, 0] * dx + shape[g, k, 1] * dy
-    moved = False
+    kn = k + 1 if k + 1 < nv else 0
+    kp = k - 1 if k > 0 else nv - 1
+    v = shape[g, k, 0] * dx + shape[g, k, 1] * dy
+    vn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
+    vp = shape[g, kp, 0] * dx + shape[g, kp, 1] * dy
+    if v >= vn and v >= vp:
+        return k
+    step = 1 if vn > vp else nv - 1
+    k, v = (kn, vn) if vn > vp else (kp, vp)
     for _ in range(nv):
-        kn = k + 1 if k + 1 < nv else 0
-        v = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
-        if v <= best:
-            break
-        k, best, moved = kn, v, True
-    if not moved:
-        for _ in range(nv):
-            kp = k - 1 if k > 0 else nv - 1
-            v = shape[g, kp, 0] * dx + shape[g, kp, 1] * dy
-            if v <= best:
-                break
-            k, best = kp, v
+        kn = k + step
+        if kn >= nv:
+            kn -= nv
+        vn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
+        if vn <= v:
+            return k
+        k, v = kn, vn
     return k
 
 
@@ -102,52 +105,69 @@ def polygon_pair(shape, enorm, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny,
     climbing); the smallest wins; repeated until the supports stay. The force acts at the
     vertex that penetrates the winning edge (B for an edge of i, A for an edge of j), which
     makes it the exact gradient of U = ⅖kδ^{5/2}; the point is moved along n onto the
-    common plane (same torque).
+    common plane (same torque). Everything is computed in i's body frame (j placed by its
+    relative position and rotation), so i's vertices and edge normals are used as stored.
     """
     nv = shape.shape[1]
-    ka = _support(shape, i, ci * nx + si * ny, -si * nx + ci * ny, ka)
-    kb = _support(shape, j, -(cj * nx + sj * ny), sj * nx - cj * ny, kb)
-    ax, ay = _world(shape, i, ka, pix, piy, ci, si)
-    bx, by = _world(shape, j, kb, pjx, pjy, cj, sj)
-    d = (ax - bx) * nx + (ay - by) * ny
+    # j's placement and the trial normal in i's body frame
+    wx, wy = pjx - pix, pjy - piy
+    ox, oy = ci * wx + si * wy, -si * wx + ci * wy
+    cr, sr = cj * ci + sj * si, sj * ci - cj * si
+    ux, uy = ci * nx + si * ny, -si * nx + ci * ny
+    ka = _support(shape, i, ux, uy, ka)
+    kb = _support(shape, j, -(cr * ux + sr * uy), sr * ux - cr * uy, kb)
+    ax, ay = shape[i, ka, 0], shape[i, ka, 1]
+    x, y = shape[j, kb, 0], shape[j, kb, 1]
+    bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
+    d = (ax - bx) * ux + (ay - by) * uy
     on_i = True
     for _ in range(4):
         if d <= 0.0:
-            return d, nx, ny, 0.5 * (ax + bx), 0.5 * (ay + by), ka, kb
-        best, bnx, bny, bka, bkb = np.inf, nx, ny, ka, kb
+            break
+        best, bux, buy, bka, bkb = np.inf, ux, uy, ka, kb
         for m in range(4):
             if m < 2:
-                e = (ka - 1 + m) % nv
-                ex, ey = enorm[i, e, 0], enorm[i, e, 1]
-                cx, cy = ci * ex - si * ey, si * ex + ci * ey
+                e = ka - 1 + m
+                if e < 0:
+                    e += nv
+                cx, cy = enorm[i, e, 0], enorm[i, e, 1]
+                if cx * ux + cy * uy <= 0.0:
+                    continue
                 kac = ka
-                kbc = _support(shape, j, -(cj * cx + sj * cy), sj * cx - cj * cy, kb)
+                kbc = _support(shape, j, -(cr * cx + sr * cy), sr * cx - cr * cy, kb)
             else:
-                e = (kb - 3 + m) % nv
+                e = kb - 3 + m
+                if e < 0:
+                    e += nv
                 ex, ey = enorm[j, e, 0], enorm[j, e, 1]
-                cx, cy = -(cj * ex - sj * ey), -(sj * ex + cj * ey)
+                cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+                if cx * ux + cy * uy <= 0.0:
+                    continue
                 kbc = kb
-                kac = _support(shape, i, ci * cx + si * cy, -si * cx + ci * cy, ka)
-            if cx * nx + cy * ny <= 0.0:
-                continue
-            qx, qy = _world(shape, i, kac, pix, piy, ci, si)
-            rx, ry = _world(shape, j, kbc, pjx, pjy, cj, sj)
-            dc = (qx - rx) * cx + (qy - ry) * cy
+                kac = _support(shape, i, cx, cy, ka)
+            x, y = shape[j, kbc, 0], shape[j, kbc, 1]
+            qx = shape[i, kac, 0] - ox - cr * x + sr * y
+            qy = shape[i, kac, 1] - oy - sr * x - cr * y
+            dc = qx * cx + qy * cy
             if dc < best:
-                best, bnx, bny, bka, bkb, on_i = dc, cx, cy, kac, kbc, m < 2
+                best, bux, buy, bka, bkb, on_i = dc, cx, cy, kac, kbc, m < 2
         if best == np.inf:
             break
         moved = bka != ka or bkb != kb
-        nx, ny, ka, kb, d = bnx, bny, bka, bkb, best
-        ax, ay = _world(shape, i, ka, pix, piy, ci, si)
-        bx, by = _world(shape, j, kb, pjx, pjy, cj, sj)
+        ux, uy, ka, kb, d = bux, buy, bka, bkb, best
         if not moved:
             break
+    ax, ay = shape[i, ka, 0], shape[i, ka, 1]
+    x, y = shape[j, kb, 0], shape[j, kb, 1]
+    bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
     if d <= 0.0:
-        return d, nx, ny, 0.5 * (ax + bx), 0.5 * (ay + by), ka, kb
-    if on_i:
-        return d, nx, ny, bx + 0.5 * d * nx, by + 0.5 * d * ny, ka, kb
-    return d, nx, ny, ax - 0.5 * d * nx, ay - 0.5 * d * ny, ka, kb
+        px, py = 0.5 * (ax + bx), 0.5 * (ay + by)
+    elif on_i:
+        px, py = bx + 0.5 * d * ux, by + 0.5 * d * uy
+    else:
+        px, py = ax - 0.5 * d * ux, ay - 0.5 * d * uy
+    return (d, ci * ux - si * uy, si * ux + ci * uy,
+            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb)
 
 
 @njit(cache=True, fastmath=False)
