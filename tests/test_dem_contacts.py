@@ -91,6 +91,35 @@ def test_80gon_overlap_matches_circles_within_discretisation_bound():
     assert worst <= 1.0
 
 
+@pytest.mark.parametrize("kind", ["disk", "square"])
+def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind):
+    """Conservative force: moving j by dx changes δ by −n·dx and rotating it by dθ changes δ
+    by −((P − p_j) × n) dθ, so F = k δ^{3/2} n at P is −∇U of U = ⅖kδ^{5/2} (central
+    differences, 200 random overlapping pairs)."""
+    rng = np.random.default_rng(7)
+    checked, h = 0, 1e-7
+    for _ in range(200):
+        shapes, pos, ang, _ = _random_pair(rng, kind)
+        d, n, p = _pair(shapes, pos, ang)
+        if d <= 1e-3:
+            continue
+        checked += 1
+        slope = []
+        for k in range(3):
+            step_pos, step_ang = np.zeros((2, 2)), np.zeros(2)
+            if k < 2:
+                step_pos[1, k] = h
+            else:
+                step_ang[1] = h
+            up = _pair(shapes, pos + step_pos, ang + step_ang, trial=n)[0]
+            down = _pair(shapes, pos - step_pos, ang - step_ang, trial=n)[0]
+            slope.append((up - down) / (2 * h))
+        arm = p - pos[1]
+        np.testing.assert_allclose(slope, [-n[0], -n[1], -(arm[0] * n[1] - arm[1] * n[0])],
+                                   atol=1e-6)  # fmt: skip
+    assert checked > 50
+
+
 def test_square_face_contact_normal_is_face_normal():
     """Two aligned squares pressed face to face: n is the face normal, δ the face overlap."""
     shapes = polygon.square(np.array([1.0, 1.0]), 80)
