@@ -101,6 +101,13 @@ class DEMParams:
         gt=0.0,
     )
     skin: float = param(0.1, "1", "Verlet skin as a fraction of the mean radius", gt=0.0)
+    contact_smoothing: float = param(
+        5e-4,
+        "1",
+        "smoothing length of polygon contacts / R*: the deepest vertex and the winning "
+        "plane are C¹ blends within it, so torques do not jump (0: the plain common plane)",
+        ge=0.0,
+    )
     servo_step: float = param(
         1e-4,
         "1",

@@ -8,11 +8,13 @@ import numpy as np
 import pytest
 
 from pfdem.dem import kernels
+from pfdem.dem.engine import _corners
 from pfdem.geometry import polygon
 
 
-def _pair(shapes, pos, ang, trial=None):
-    """polygon_pair of grains 0 and 1: shapes (2, V, 2), pos (2, 2), ang (2,)."""
+def _pair(shapes, pos, ang, trial=None, tau=0.0):
+    """polygon_pair of grains 0 and 1: shapes (2, V, 2), pos (2, 2), ang (2,), smoothing
+    length tau (m); returns (δ, n, P, s)."""
     shape = np.ascontiguousarray(shapes, dtype=float)
     edge = np.roll(shape, -1, axis=1) - shape
     enorm = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
@@ -21,10 +23,10 @@ def _pair(shapes, pos, ang, trial=None):
     n = u / np.linalg.norm(u) if trial is None else trial
     c, s = np.cos(ang), np.sin(ang)
     out = kernels.polygon_pair(
-        shape, enorm, 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
-        n[0], n[1], -1, -1,
+        shape, enorm, _corners(shape), np.empty((10, 7)), 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
+        n[0], n[1], -1, -1, tau,
     )  # fmt: skip
-    return out[0], np.array(out[1:3]), np.array(out[3:5])
+    return out[0], np.array(out[1:3]), np.array(out[3:5]), out[7]
 
 
 def _random_pair(rng, kind):
@@ -41,15 +43,16 @@ def _random_pair(rng, kind):
     return shapes, pos, ang, r
 
 
+@pytest.mark.parametrize("tau", [0.0, 1e-3])
 @pytest.mark.parametrize("kind", ["disk", "square"])
-def test_polygon_contact_symmetric_under_swap(kind):
+def test_polygon_contact_symmetric_under_swap(kind, tau):
     """Swapping i and j gives the same overlap and point and the opposite normal."""
     rng = np.random.default_rng(3)
     checked = 0
     for _ in range(200):
         shapes, pos, ang, _ = _random_pair(rng, kind)
-        d1, n1, p1 = _pair(shapes, pos, ang)
-        d2, n2, p2 = _pair(shapes[::-1], pos[::-1], ang[::-1])
+        d1, n1, p1, _ = _pair(shapes, pos, ang, tau=tau)
+        d2, n2, p2, _ = _pair(shapes[::-1], pos[::-1], ang[::-1], tau=tau)
         if d1 <= 0.0 and d2 <= 0.0:
             continue
         checked += 1
@@ -59,16 +62,17 @@ def test_polygon_contact_symmetric_under_swap(kind):
     assert checked > 100
 
 
+@pytest.mark.parametrize("tau", [0.0, 1e-3])
 @pytest.mark.parametrize("kind", ["disk", "square"])
-def test_polygon_contact_invariant_under_rotation(kind):
+def test_polygon_contact_invariant_under_rotation(kind, tau):
     """Rotating the whole system by α leaves δ unchanged and rotates n and the point by α."""
     rng = np.random.default_rng(4)
     for _ in range(200):
         shapes, pos, ang, _ = _random_pair(rng, kind)
         alpha = rng.uniform(0, 2 * np.pi)
         rot = np.array([[np.cos(alpha), -np.sin(alpha)], [np.sin(alpha), np.cos(alpha)]])
-        d1, n1, p1 = _pair(shapes, pos, ang)
-        d2, n2, p2 = _pair(shapes, pos @ rot.T, ang + alpha)
+        d1, n1, p1, _ = _pair(shapes, pos, ang, tau=tau)
+        d2, n2, p2, _ = _pair(shapes, pos @ rot.T, ang + alpha, tau=tau)
         assert d2 == pytest.approx(d1, rel=1e-9, abs=1e-12)
         if d1 > 0.0:
             np.testing.assert_allclose(n2, rot @ n1, atol=1e-9)
@@ -82,7 +86,7 @@ def test_80gon_overlap_matches_circles_within_discretisation_bound():
     for _ in range(500):
         shapes, pos, ang, r = _random_pair(rng, "disk")
         delta_circle = r.sum() - np.linalg.norm(pos[1] - pos[0])
-        d, n, _ = _pair(shapes, pos, ang)
+        d, n, _, _ = _pair(shapes, pos, ang)
         bound = r.sum() * (1 - math.cos(math.pi / 80))
         assert delta_circle - bound - 1e-12 <= d <= delta_circle + 1e-12
         u = (pos[1] - pos[0]) / np.linalg.norm(pos[1] - pos[0])
@@ -91,8 +95,9 @@ def test_80gon_overlap_matches_circles_within_discretisation_bound():
     assert worst <= 1.0
 
 
+@pytest.mark.parametrize("tau", [0.0, 1e-3])
 @pytest.mark.parametrize("kind", ["disk", "square"])
-def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind):
+def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind, tau):
     """Conservative force: moving j by dx changes δ by −n·dx and rotating it by dθ changes δ
     by −((P − p_j) × n) dθ, so F = k δ^{3/2} n at P is −∇U of U = ⅖kδ^{5/2} (central
     differences, 200 random overlapping pairs)."""
@@ -100,7 +105,7 @@ def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind):
     checked, h = 0, 1e-7
     for _ in range(200):
         shapes, pos, ang, _ = _random_pair(rng, kind)
-        d, n, p = _pair(shapes, pos, ang)
+        d, n, p, scale = _pair(shapes, pos, ang, tau=tau)
         if d <= 1e-3:
             continue
         checked += 1
@@ -111,12 +116,12 @@ def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind):
                 step_pos[1, k] = h
             else:
                 step_ang[1] = h
-            up = _pair(shapes, pos + step_pos, ang + step_ang, trial=n)[0]
-            down = _pair(shapes, pos - step_pos, ang - step_ang, trial=n)[0]
+            up = _pair(shapes, pos + step_pos, ang + step_ang, trial=n, tau=tau)[0]
+            down = _pair(shapes, pos - step_pos, ang - step_ang, trial=n, tau=tau)[0]
             slope.append((up - down) / (2 * h))
         arm = p - pos[1]
-        np.testing.assert_allclose(slope, [-n[0], -n[1], -(arm[0] * n[1] - arm[1] * n[0])],
-                                   atol=1e-6)  # fmt: skip
+        want = -scale * np.array([n[0], n[1], arm[0] * n[1] - arm[1] * n[0]])
+        np.testing.assert_allclose(slope, want, atol=1e-6)
     assert checked > 50
 
 
@@ -124,7 +129,7 @@ def test_square_face_contact_normal_is_face_normal():
     """Two aligned squares pressed face to face: n is the face normal, δ the face overlap."""
     shapes = polygon.square(np.array([1.0, 1.0]), 80)
     pos = np.array([[0.0, 0.0], [0.98, 0.1]])
-    d, n, p = _pair(shapes, pos, np.zeros(2))
+    d, n, p, _ = _pair(shapes, pos, np.zeros(2))
     assert d == pytest.approx(0.02, rel=1e-12)
     np.testing.assert_allclose(n, [1.0, 0.0], atol=1e-12)
     assert p[0] == pytest.approx(0.49, rel=1e-12)

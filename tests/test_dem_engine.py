@@ -97,13 +97,13 @@ def _stack(kind, gravity):
 @pytest.mark.parametrize("kind", ["disk", "polygon"])
 def test_static_hertz_overlaps_of_a_two_grain_stack(kind):
     """At rest: wall overlap (m₁+m₂)g = k_w δ^{3/2}, pair overlap m₂g = k δ^{3/2}; for 80-gons
-    the circle overlaps differ from these by at most the discretisation bound. (80-gons keep
-    a rocking limit cycle with E_k ~ 1e-7 E_el, so only disks reach the 1e-12 criterion.)"""
+    the circle overlaps differ from these by at most the discretisation bound. Both come to
+    rest (E_k < 1e-12 E_el): an 80-gon does not rock on its face."""
     g, walls, params = _stack(kind, 1e4)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore" if kind == "polygon" else "error")
+        warnings.simplefilter("error")
         s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=100000)
-    assert s.converged or kind == "polygon"
+    assert s.converged
     ygg, _, ygw, _ = effective_moduli(MAT)
     m = s.grains.mass
     k_pair = 4 / 3 * ygg * math.sqrt(R / 2)
@@ -120,6 +120,26 @@ def test_static_hertz_overlaps_of_a_two_grain_stack(kind):
         assert 0.0 <= geo_wall - d_wall <= flat * 1.01
         assert 0.0 <= geo_pair - d_pair <= 2 * flat * 1.01
         assert np.sort(s.contacts.overlap) == pytest.approx(np.sort([d_pair, d_wall]), rel=0.01)
+
+
+@pytest.mark.parametrize("tilt", [0.02, 0.3])
+def test_tilted_square_lands_flat_and_comes_to_rest(tilt):
+    """A square of 80 vertices (20 collinear per side) set down on a corner with a tilt
+    settles on its face: relax converges (E_k < 1e-12 E_el), the face is flat and the wall
+    carries the weight m·g."""
+    side = R * math.sqrt(math.pi)
+    lift = 0.5 * side * (math.cos(tilt) + math.sin(tilt)) * 1.001
+    g = dem.polygons(polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA,
+                     [0])  # fmt: skip
+    walls = dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0)
+    walls = dataclasses.replace(walls, force_controlled=np.zeros(4, bool))
+    params = DEMParams(gravity=(0.0, -1e4), restitution=0.5, kinetic_tolerance=1e-12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=50000)
+    assert s.converged
+    assert s.grains.angle[0] + tilt == pytest.approx(0.0, abs=1e-6)
+    assert s.walls.force[2] == pytest.approx(g.mass[0] * 1e4, rel=1e-4)
 
 
 def test_sliding_on_a_frictional_wall_decelerates_at_mu_g():
@@ -152,22 +172,21 @@ def test_frictionless_elastic_packing_conserves_energy(disk_packing):
     assert abs(e1 - e0) / e0 < 1e-3
 
 
-def test_polygon_energy_error_vanishes_with_dt(disk_packing):
-    """80-gons, e = 1, μ = 0: the energy error over a fixed time falls at least ∝ dt, so the
-    polygon force is conservative (a non-conservative force drifts whatever dt)."""
+def test_frictionless_elastic_80gon_packing_conserves_energy(disk_packing):
+    """The same packing as 80-gons (rotation free, torques from every contact):
+    |E(10⁴ steps) − E(0)|/E(0) < 1e-3; the C¹ blend of the contact planes keeps the rotations
+    from heating up where the penetrating vertex or the winning edge changes."""
     g, w = _agitated(disk_packing)
     phase = np.random.default_rng(2).uniform(0, 2 * np.pi / 80, g.count)
     outline = polygon.disk(g.radius, 80, phase) + g.position[:, None, :]
     pg = dataclasses.replace(dem.polygons(outline, g.density, g.kind), velocity=g.velocity)
-    errors = []
-    for fraction in (0.125, 0.0625):
-        params = DEMParams(restitution=1.0, friction_grain_grain=0.0, dt_fraction=fraction)
-        s0 = dem.run(pg, w, Contacts.empty(), MAT, params, 1)
-        e0 = s0.trace.kinetic[-1] + s0.trace.rotational[-1] + s0.trace.elastic[-1]
-        s = dem.run(s0.grains, s0.walls, s0.contacts, MAT, params, int(2500 / fraction))
-        e1 = s.trace.kinetic[-1] + s.trace.rotational[-1] + s.trace.elastic[-1]
-        errors.append(abs(e1 - e0) / e0)
-    assert errors[1] < 0.5 * errors[0]
+    params = DEMParams(restitution=1.0, friction_grain_grain=0.0)
+    s0 = dem.run(pg, w, Contacts.empty(), MAT, params, 1)
+    e0 = s0.trace.kinetic[-1] + s0.trace.rotational[-1] + s0.trace.elastic[-1]
+    s = dem.run(s0.grains, s0.walls, s0.contacts, MAT, params, 10000)
+    e1 = s.trace.kinetic[-1] + s.trace.rotational[-1] + s.trace.elastic[-1]
+    assert abs(e1 - e0) / e0 < 1e-3
+    assert s.trace.rotational[-1] > 1e-6 * e0  # the grains do turn
 
 
 def _agitated(stage):

@@ -87,6 +87,30 @@ def k0_series(walls: Walls, wall_force: np.ndarray, wall_offset: np.ndarray) -> 
         return np.where(s1 > 0.0, s2 / np.where(s1 > 0.0, s1, 1.0), np.nan)
 
 
+def _corners(shape: np.ndarray) -> np.ndarray:
+    """Previous and next corner of every vertex of (G, V, 2) outlines, (G, V, 2) int.
+
+    Corners are the vertices where the outline turns (by more than 1e-6 rad); the others
+    lie inside a straight side (a square given with many vertices).
+    """
+    before = shape - np.roll(shape, 1, axis=1)
+    after = np.roll(shape, -1, axis=1) - shape
+    turn = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
+    size = np.linalg.norm(before, axis=-1) * np.linalg.norm(after, axis=-1)
+    is_corner = turn > 1e-6 * size
+    v = shape.shape[1]
+    index = np.arange(2 * v)
+    twice = np.concatenate([is_corner, is_corner], axis=1)
+    # next: the first corner after k in the doubled outline (suffix minimum)
+    ahead = np.where(twice, index, 4 * v)
+    ahead = np.minimum.accumulate(ahead[:, ::-1], axis=1)[:, ::-1]
+    nxt = ahead[:, 1 : v + 1]
+    # previous: the last corner before V + k (prefix maximum)
+    behind = np.maximum.accumulate(np.where(twice, index, -1), axis=1)
+    prev = behind[:, v - 1 : 2 * v - 1]
+    return np.stack([prev % v, nxt % v], axis=-1).astype(np.int64)
+
+
 class _Work:
     """Mutable work arrays of one stage (the only mutable object of the DEM)."""
 
@@ -102,11 +126,13 @@ class _Work:
         prm[kernels.DAMP] = damping_coefficient(dem.restitution)
         prm[kernels.GX], prm[kernels.GY] = dem.gravity
         prm[kernels.SKIN], prm[kernels.SERVO] = dem.skin * r_mean, dem.servo_step * r_mean
+        prm[kernels.SMOOTH] = dem.contact_smoothing
         self.prm = prm
         self.shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(self.shape, -1, axis=1) - self.shape
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
         self.enorm = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+        self.corner = _corners(self.shape)
         self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
         self.radius = np.ascontiguousarray(grains.radius, dtype=float)
         outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
@@ -149,7 +175,8 @@ class _Work:
         tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)))
         out = kernels.advance(
             n, self.prm,
-            self.shape, self.enorm, self.tag, self.radius, self.rbound, self.mass, self.inertia,
+            self.shape, self.enorm, self.corner, self.tag, self.radius, self.rbound, self.mass,
+            self.inertia,
             self.pos, self.ang, self.vel, self.spin, self.pos_built,
             self.wnorm, self.woff, self.wctrl, self.wtarget,
             self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
@@ -225,7 +252,7 @@ def overlaps(grains: Grains, walls: Walls) -> tuple[np.ndarray, np.ndarray, np.n
     """All overlapping pairs of the state as (i, j, δ) arrays; j < 0 is the wall −1−j."""
     w = _Work(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 0.0)
     return kernels.overlaps(
-        w.shape, w.enorm, w.tag, w.radius, w.rbound, w.pos, w.ang, w.wnorm, w.woff
+        w.shape, w.enorm, w.corner, w.tag, w.radius, w.rbound, w.pos, w.ang, w.wnorm, w.woff
     )
 
 

@@ -28,8 +28,11 @@ smallest overlap δ(n) = max_i x·n − min_j x·n, measured with the supports a
 candidate; this is repeated from the winner until it stays (at most 4 rounds). Choosing by
 angle alone (the original rule) picks the wrong edge once the grains overlap: inside one
 normal cone the AB direction maximises the overlap. δ ≤ 0 along any candidate is a
-separating axis (no contact). The single contact point lies on the plane through the middle
-M of AB, at the middle of the segment where that plane cuts both grains.
+separating axis (no contact). Each candidate pushes at the vertex that penetrates it, the
+exact gradient of the Hertz energy; the deepest vertex and the winning plane are blended
+over the smoothing length τ = contact_smoothing·R* (C¹, exact beyond τ), so the torque does
+not jump when they change, and a face of many collinear vertices acts through its corners
+(:func:`polygon_pair`). Wall contacts blend the deepest vertices the same way.
 """
 
 from __future__ import annotations
@@ -42,8 +45,8 @@ from numba import njit
 DISK = 0  # must equal pfdem.state.DISK
 
 # slots of the parameter vector ``prm``
-DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO = range(12)
-N_PRM = 12
+DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH = range(13)
+N_PRM = 13
 
 # status codes returned by :func:`advance`
 OK, NOT_FINITE = 0, 1
@@ -86,6 +89,18 @@ def _support(shape, g, dx, dy, k):
 
 
 @njit(cache=True, fastmath=False)
+def _near_top(shape, g, k, dx, dy, top, tau):
+    """Whether a neighbour of the support k (height ``top`` along d) is within τ of it; if
+    not, no other vertex is (heights fall away from the support of a convex outline)."""
+    nv = shape.shape[1]
+    kn = k + 1 if k + 1 < nv else 0
+    if shape[g, kn, 0] * dx + shape[g, kn, 1] * dy > top - tau:
+        return True
+    kp = k - 1 if k > 0 else nv - 1
+    return shape[g, kp, 0] * dx + shape[g, kp, 1] * dy > top - tau
+
+
+@njit(cache=True, fastmath=False)
 def _world(shape, g, k, px, py, c, s):
     """World coordinates of vertex k of grain g at position (px, py), angle (cos c, sin s)."""
     x, y = shape[g, k, 0], shape[g, k, 1]
@@ -93,20 +108,117 @@ def _world(shape, g, k, px, py, c, s):
 
 
 @njit(cache=True, fastmath=False)
-def polygon_pair(shape, enorm, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb):
+def _soft_top(work, n, tau):
+    """Smooth maximum H of the values work[:n, 0]; writes the weights ∂H/∂x_i to work[:n, 5].
+
+    H solves Σ (1 + (x_i − H)/τ)_+² = 1: symmetric, C¹, equal to the maximum when the others
+    are τ below it, and at most τ(1 − 1/√n) above it; values below H − τ get weight 0, so
+    only those within τ of the top need to be present. τ ≤ 0: the plain maximum.
+    """
+    for m in range(n):
+        work[m, 5] = -1.0  # not used yet
+    h, cnt, s1, s2, first = -np.inf, 0, 0.0, 0.0, 0.0
+    for _ in range(n):
+        top, at = -np.inf, -1
+        for m in range(n):
+            if work[m, 5] < 0.0 and work[m, 0] > top:
+                top, at = work[m, 0], m
+        if cnt > 0 and (tau <= 0.0 or top <= h - tau):
+            break
+        work[at, 5] = 0.0
+        if tau <= 0.0:
+            h = top
+            work[at, 5] = 1.0
+            cnt = 1
+            continue
+        if cnt == 0:
+            first = top  # the sums are taken relative to the top value (no cancellation)
+        u = top - first + tau
+        s1 += u
+        s2 += u * u
+        cnt += 1
+        h = first + (s1 - math.sqrt(max(s1 * s1 - cnt * (s2 - tau * tau), 0.0))) / cnt
+    if tau > 0.0:
+        total = 0.0
+        for m in range(n):
+            if work[m, 5] == 0.0:
+                work[m, 5] = max(tau + work[m, 0] - h, 0.0)
+                total += work[m, 5]
+            else:
+                work[m, 5] = 0.0
+        for m in range(n):
+            work[m, 5] /= total
+    else:
+        for m in range(n):
+            work[m, 5] = max(work[m, 5], 0.0)
+    return h
+
+
+@njit(cache=True, fastmath=False)
+def _crest(shape, corner, work, g, k, dx, dy, tau):
+    """Smooth maximum H of X·d over the vertices X of grain g, and the matching blend of them.
+
+    (dx, dy) is a body-frame direction and k the support along it. The corners
+    (``corner`` (G, V, 2): previous and next corner of each vertex) within τ of the top are
+    blended by :func:`_soft_top`; vertices inside a straight side never stand out, so a side
+    of many collinear vertices counts as its two ends. Rows 4–8 of ``work`` (10, 7) are
+    scratch space. Returns (H, X_x, X_y, σ²): σ² (m²) is the weighted variance of the
+    blended vertices across d, for the damping of the rocking they share.
+    """
+    prev, nxt = corner[g, k, 0], corner[g, k, 1]
+    first = k if corner[g, nxt, 0] == k else prev  # k inside a straight side: one of its ends
+    top = shape[g, first, 0] * dx + shape[g, first, 1] * dy
+    work[4, 0], work[4, 3], work[4, 4] = top, shape[g, first, 0], shape[g, first, 1]
+    n = 1
+    for side in range(2):
+        v = first
+        for _ in range(2):
+            v = corner[g, v, 1 - side]
+            if v == first:
+                break
+            hv = shape[g, v, 0] * dx + shape[g, v, 1] * dy
+            if hv <= top - tau:
+                break
+            work[4 + n, 0], work[4 + n, 3], work[4 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
+            n += 1
+    if n == 1:
+        return top, work[4, 3], work[4, 4], 0.0
+    rows = work[4:9]
+    h = _soft_top(rows, n, tau)
+    px = py = pt = ptt = 0.0
+    for m in range(n):
+        w, t = rows[m, 5], dx * rows[m, 4] - dy * rows[m, 3]
+        px += w * rows[m, 3]
+        py += w * rows[m, 4]
+        pt += w * t
+        ptt += w * t * t
+    return h, px, py, max(ptt - pt * pt, 0.0)
+
+
+@njit(cache=True, fastmath=False)
+def polygon_pair(
+    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, tau
+):  # fmt: skip
     """Common-plane contact of polygons i and j from the trial normal n (i towards j).
 
-    Returns (δ, n_x, n_y, P_x, P_y, ka, kb): overlap, normal, contact point and the support
-    indices on i and j. δ ≤ 0: no contact, n is a separating axis (next step's trial).
-    ``enorm`` (G, V, 2) holds the body-frame unit outward normal of edge (k, k+1).
+    Returns (δ, n_x, n_y, P_x, P_y, ka, kb, s, σ²): overlap, unit normal, contact point, the
+    support indices on i and j, the length s ≤ 1 of the force direction (the force on j is
+    s·F_n·n) and the variance σ² (m²) across n of the blended points the force is shared by.
+    δ ≤ 0: no contact, n is a separating axis (next step's trial). ``enorm`` (G, V, 2) holds
+    the body-frame unit outward normal of edge (k, k+1), ``corner`` see :func:`_crest`,
+    ``work`` (10, 7) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
+    and maximum).
 
-    Round: supports A, B along n; candidates are the normals of the four edges at A and B,
-    each scored by its overlap (own support = the edge's end vertex, other grain's support by
-    climbing); the smallest wins; repeated until the supports stay. The force acts at the
-    vertex that penetrates the winning edge (B for an edge of i, A for an edge of j), which
-    makes it the exact gradient of U = ⅖kδ^{5/2}; the point is moved along n onto the
-    common plane (same torque). Everything is computed in i's body frame (j placed by its
-    relative position and rotation), so i's vertices and edge normals are used as stored.
+    Round: supports A, B along n; candidates c are the planes of the edges at A and B, each
+    scored by its overlap δ_c = depth of the other grain's deepest vertex beyond it (found by
+    climbing); repeated from the smallest until the supports stay. Each candidate pushes at
+    its penetrating vertex, which makes its force the exact gradient of U = ⅖kδ_c^{5/2}.
+    The deepest vertex and the smallest overlap are C¹ blends (:func:`_soft_top`, exact
+    beyond τ), so U = ⅖kδ^{5/2} keeps a continuous gradient when the penetrating vertex or
+    the winning edge changes; with the plain ones the torque jumps there by up to F_n times
+    an edge length, a square rocks on its face for ever and rotations heat up. The blend is
+    returned as one force along n through P, placed on its line of action. Everything is
+    computed in i's body frame (j placed by its relative position and rotation).
     """
     nv = shape.shape[1]
     # j's placement and the trial normal in i's body frame
@@ -116,58 +228,142 @@ def polygon_pair(shape, enorm, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny,
     ux, uy = ci * nx + si * ny, -si * nx + ci * ny
     ka = _support(shape, i, ux, uy, ka)
     kb = _support(shape, j, -(cr * ux + sr * uy), sr * ux - cr * uy, kb)
-    ax, ay = shape[i, ka, 0], shape[i, ka, 1]
     x, y = shape[j, kb, 0], shape[j, kb, 1]
     bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
-    d = (ax - bx) * ux + (ay - by) * uy
-    on_i = True
+    d = (shape[i, ka, 0] - bx) * ux + (shape[i, ka, 1] - by) * uy
+    if d <= -tau:  # a separating axis, even for the blend
+        px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
+        return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)
+    # candidates: rows of work (−δ_c, c_x, c_y, Q_x, Q_y, weight), Q the point of its force
+    count = 0
+    best = bqx = bqy = np.inf
+    bvar = 0.0
     for _ in range(4):
-        if d <= 0.0:
-            break
         best, bux, buy, bka, bkb = np.inf, ux, uy, ka, kb
+        count = 0
+        last_x = last_y = 0.0
         for m in range(4):
-            if m < 2:
+            if m < 2:  # an edge of i, j's vertices beyond it
                 e = ka - 1 + m
                 if e < 0:
                     e += nv
                 cx, cy = enorm[i, e, 0], enorm[i, e, 1]
-                if cx * ux + cy * uy <= 0.0:
-                    continue
-                kac = ka
-                kbc = _support(shape, j, -(cr * cx + sr * cy), sr * cx - cr * cy, kb)
-            else:
+            else:  # an edge of j, i's vertices beyond it
                 e = kb - 3 + m
                 if e < 0:
                     e += nv
                 ex, ey = enorm[j, e, 0], enorm[j, e, 1]
                 cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
-                if cx * ux + cy * uy <= 0.0:
-                    continue
-                kbc = kb
-                kac = _support(shape, i, cx, cy, ka)
-            x, y = shape[j, kbc, 0], shape[j, kbc, 1]
-            qx = shape[i, kac, 0] - ox - cr * x + sr * y
-            qy = shape[i, kac, 1] - oy - sr * x - cr * y
-            dc = qx * cx + qy * cy
+            if m == 2:
+                last_x = last_y = 0.0
+            if cx * ux + cy * uy <= 0.0:
+                continue
+            if cx * last_x + cy * last_y > 1.0 - 1e-12:
+                continue  # the same plane as the other edge at this vertex (a straight side)
+            last_x, last_y = cx, cy
+            # the other grain's deepest vertex beyond the plane: its support along d
+            if m < 2:  # j, d = −c in j's frame
+                g, kk, dx, dy = j, kb, -(cr * cx + sr * cy), sr * cx - cr * cy
+            else:  # i, d = c
+                g, kk, dx, dy = i, ka, cx, cy
+            kk = _support(shape, g, dx, dy, kk)
+            x, y = shape[g, kk, 0], shape[g, kk, 1]
+            h, var = x * dx + y * dy, 0.0
+            if tau > 0.0 and _near_top(shape, g, kk, dx, dy, h, tau):
+                # blend with the corners within τ (the usual two of them inline)
+                kn = kk + 1 if kk + 1 < nv else 0
+                kp = kk - 1 if kk > 0 else nv - 1
+                hn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
+                hp = shape[g, kp, 0] * dx + shape[g, kp, 1] * dy
+                near_n, near_p = hn > h - tau, hp > h - tau
+                o, ho, side = (kn, hn, 1) if near_n else (kp, hp, 0)
+                simple = not (near_n and near_p)
+                simple = simple and corner[g, kk, side] == o and corner[g, o, 1 - side] == kk
+                if simple:
+                    gap = h - ho
+                    a = 0.5 * (gap + math.sqrt(2.0 * tau * tau - gap * gap))
+                    top = tau + h - a
+                    oo = corner[g, o, side]
+                    simple = shape[g, oo, 0] * dx + shape[g, oo, 1] * dy <= top - tau
+                if simple:
+                    w = a / (2.0 * a - gap)
+                    h = top
+                    ex, ey = shape[g, o, 0] - x, shape[g, o, 1] - y
+                    var = w * (1.0 - w) * (dx * ey - dy * ex) ** 2
+                    x, y = x + (1.0 - w) * ex, y + (1.0 - w) * ey
+                else:
+                    h, x, y, var = _crest(shape, corner, work, g, kk, dx, dy, tau)
+            if m < 2:
+                kac, kbc = ka, kk
+                dc = shape[i, ka, 0] * cx + shape[i, ka, 1] * cy - (ox * cx + oy * cy) + h
+                qx = ox + cr * x - sr * y + 0.5 * dc * cx
+                qy = oy + sr * x + cr * y + 0.5 * dc * cy
+            else:
+                kac, kbc = kk, kb
+                bx, by = shape[j, kb, 0], shape[j, kb, 1]
+                dc = h - ((ox + cr * bx - sr * by) * cx + (oy + sr * bx + cr * by) * cy)
+                qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
             if dc < best:
-                best, bux, buy, bka, bkb, on_i = dc, cx, cy, kac, kbc, m < 2
+                best, bux, buy, bka, bkb, bqx, bqy, bvar = dc, cx, cy, kac, kbc, qx, qy, var
+            if tau > 0.0:
+                work[count, 0], work[count, 1], work[count, 2] = -dc, cx, cy
+                work[count, 3], work[count, 4], work[count, 6] = qx, qy, var
+            count += 1
         if best == np.inf:
             break
         moved = bka != ka or bkb != kb
-        ux, uy, ka, kb, d = bux, buy, bka, bkb, best
-        if not moved:
+        ux, uy, ka, kb = bux, buy, bka, bkb
+        if not moved or best <= -tau:
             break
-    ax, ay = shape[i, ka, 0], shape[i, ka, 1]
-    x, y = shape[j, kb, 0], shape[j, kb, 1]
-    bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
-    if d <= 0.0:
-        px, py = 0.5 * (ax + bx), 0.5 * (ay + by)
-    elif on_i:
-        px, py = bx + 0.5 * d * ux, by + 0.5 * d * uy
+    if best == np.inf or best <= -tau:  # no candidate faced n, or a separating axis
+        x, y = shape[j, kb, 0], shape[j, kb, 1]
+        px = 0.5 * (shape[i, ka, 0] + ox + cr * x - sr * y)
+        py = 0.5 * (shape[i, ka, 1] + oy + sr * x + cr * y)
+        return (min(d, best), ci * ux - si * uy, si * ux + ci * uy,
+                pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)  # fmt: skip
+    close = 0
+    if tau > 0.0:
+        for m in range(count):
+            if -work[m, 0] - best < tau:
+                close += 1
+    if close <= 1:  # the others are τ or more above: the plain minimum, nothing to blend
+        qx, qy = pix + ci * bqx - si * bqy, piy + si * bqx + ci * bqy
+        return best, ci * ux - si * uy, si * ux + ci * uy, qx, qy, ka, kb, 1.0, bvar
+    if close == 2:  # the usual tie of two planes, in closed form (as in _soft_top)
+        r1 = r2 = -1
+        for m in range(count):
+            work[m, 5] = 0.0
+            if r1 < 0 and -work[m, 0] == best:
+                r1 = m
+            elif -work[m, 0] - best < tau:
+                r2 = m
+        gap = -work[r2, 0] - best
+        a = 0.5 * (gap + math.sqrt(2.0 * tau * tau - gap * gap))
+        d = best - tau + a
+        work[r1, 5] = a / (2.0 * a - gap)
+        work[r2, 5] = 1.0 - work[r1, 5]
     else:
-        px, py = ax - 0.5 * d * ux, ay - 0.5 * d * uy
+        d = -_soft_top(work, count, tau)
+    snx = sny = spx = spy = spn = svar = 0.0
+    for m in range(count):
+        w = work[m, 5]
+        snx += w * work[m, 1]
+        sny += w * work[m, 2]
+        spx += w * work[m, 3]
+        spy += w * work[m, 4]
+        spn += w * (work[m, 3] * work[m, 2] - work[m, 4] * work[m, 1])
+        svar += w * work[m, 6]
+    scale = math.sqrt(snx * snx + sny * sny)
+    ux, uy = snx / scale, sny / scale
+    # P = mean point + μ t on the line of action: P × (s n) = Σw(Q_c × c), t = n ⟂
+    mu = (spx * uy - spy * ux) - spn / scale
+    px, py = spx - mu * uy, spy + mu * ux
+    # spread across n: within the candidates plus between them (total variance)
+    for m in range(count):
+        t = (work[m, 4] - spy) * ux - (work[m, 3] - spx) * uy
+        svar += work[m, 5] * t * t
     return (d, ci * ux - si * uy, si * ux + ci * uy,
-            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb)
+            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, scale, svar)  # fmt: skip
 
 
 @njit(cache=True, fastmath=False)
@@ -203,6 +399,14 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
         fs_t = ft
     energy += 0.5 * fs_t * fs_t / kt0
     return fn, ft, fs_t, energy
+
+
+@njit(cache=True, fastmath=False)
+def _rocking(delta, rstar, mstar, ystar, damp, spread):
+    """Damping torque per unit relative spin (N·m·s) of a force shared by points of variance
+    ``spread`` (m²) across n: the normal damping c √(m* S_n) of each point, summed, brakes
+    their relative normal motion, which a single point would not see."""
+    return damp * math.sqrt(mstar * 2.0 * ystar * math.sqrt(rstar * delta)) * spread
 
 
 @njit(cache=True, fastmath=False)
@@ -278,7 +482,7 @@ def _servo(deltas, ks, count, target, limit):
 @njit(cache=True, fastmath=False)
 def advance(
     n_steps, prm,
-    shape, enorm, tag, radius, rbound, mass, inertia,
+    shape, enorm, corner, tag, radius, rbound, mass, inertia,
     pos, ang, vel, spin, pos_built,
     wnorm, woff, wctrl, wtarget,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt,
@@ -301,6 +505,7 @@ def advance(
     force = np.zeros((g, 2))
     torque = np.zeros(g)
     cos_a, sin_a = np.empty(g), np.empty(g)
+    work = np.empty((10, 7))
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
     s_cnt = np.zeros(nw, np.int64)
     wf = np.zeros(nw)
@@ -331,6 +536,8 @@ def advance(
                 pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
                 continue
             dist = math.sqrt(dist2)
+            rstar = radius[i] * radius[j] / (radius[i] + radius[j])
+            scale, spread = 1.0, 0.0
             if tag[i] == DISK and tag[j] == DISK:
                 delta = radius[i] + radius[j] - dist
                 nx, ny = dx / dist, dy / dist
@@ -340,9 +547,10 @@ def advance(
                 tx, ty = pn[p, 0], pn[p, 1]
                 if tx == 0.0 and ty == 0.0:
                     tx, ty = dx / dist, dy / dist
-                delta, nx, ny, px, py, pka[p], pkb[p] = polygon_pair(
-                    shape, enorm, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
+                delta, nx, ny, px, py, pka[p], pkb[p], scale, spread = polygon_pair(
+                    shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
                     pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p], pkb[p],
+                    prm[SMOOTH] * rstar,
                 )  # fmt: skip
             if delta <= 0.0:
                 pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
@@ -353,12 +561,12 @@ def advance(
             rjx, rjy = px - pos[j, 0], py - pos[j, 1]
             vx = vel[j, 0] - spin[j] * rjy - vel[i, 0] + spin[i] * riy
             vy = vel[j, 1] + spin[j] * rjx - vel[i, 1] - spin[i] * rix
-            rstar = radius[i] * radius[j] / (radius[i] + radius[j])
             mstar = mass[i] * mass[j] / (mass[i] + mass[j])
             fn, ft, fs_t, en = contact_law(
                 delta, rstar, mstar, prm[Y_GG], prm[G_GG], prm[MU_GG], prm[DAMP],
                 vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
             )  # fmt: skip
+            fn *= scale
             elastic += en
             fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
             force[j, 0] += fx
@@ -367,6 +575,11 @@ def advance(
             force[i, 1] -= fy
             torque[j] += rjx * fy - rjy * fx
             torque[i] -= rix * fy - riy * fx
+            if spread > 0.0:  # the rocking of the points the force is shared by
+                rock = _rocking(delta, rstar, mstar, prm[Y_GG], prm[DAMP], spread)
+                rock *= spin[j] - spin[i]
+                torque[j] -= rock
+                torque[i] += rock
             pact[p], pft[p], pdel[p], pfn[p] = 1, fs_t, delta, fn
             pn[p, 0], pn[p, 1], ppt[p, 0], ppt[p, 1] = nx, ny, px, py
         # ---------------------------------------------------------------- grain–wall
@@ -380,18 +593,25 @@ def advance(
                 if gap >= rbound[a]:
                     wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
                     continue
+                spread = 0.0
                 if tag[a] == DISK:
                     delta = radius[a] - gap
                     px = pos[a, 0] - (radius[a] - 0.5 * delta) * ux
                     py = pos[a, 1] - (radius[a] - 0.5 * delta) * uy
                 else:
                     c, s = cos_a[a], sin_a[a]
-                    k = _support(shape, a, -(c * ux + s * uy), s * ux - c * uy, wka[a, w])
+                    dx, dy = -(c * ux + s * uy), s * ux - c * uy
+                    k = _support(shape, a, dx, dy, wka[a, w])
                     wka[a, w] = k
-                    ax, ay = _world(shape, a, k, pos[a, 0], pos[a, 1], c, s)
-                    delta = woff[w] - (ax * ux + ay * uy)
-                    # at the deepest vertex (the gradient of U), moved halfway to the wall
-                    px, py = ax + 0.5 * delta * ux, ay + 0.5 * delta * uy
+                    bx, by = shape[a, k, 0], shape[a, k, 1]
+                    h, tau = bx * dx + by * dy, prm[SMOOTH] * radius[a]
+                    if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
+                        h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
+                    delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
+                    # at the (blended) deepest vertex, the gradient of U, moved halfway to
+                    # the wall (same torque: the force is normal to it)
+                    px = pos[a, 0] + c * bx - s * by + 0.5 * delta * ux
+                    py = pos[a, 1] + s * bx + c * by + 0.5 * delta * uy
                 if delta <= 0.0:
                     wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
                     continue
@@ -408,6 +628,9 @@ def advance(
                 force[a, 0] -= fx
                 force[a, 1] -= fy
                 torque[a] -= rx * fy - ry * fx
+                if spread > 0.0:
+                    rock = _rocking(delta, radius[a], mass[a], prm[Y_GW], prm[DAMP], spread)
+                    torque[a] -= rock * spin[a]
                 wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 1, fs_t, delta, fn
                 wpt[a, w, 0], wpt[a, w, 1] = px, py
                 wf[w] += fn
@@ -442,9 +665,10 @@ def advance(
 
 
 @njit(cache=True, fastmath=False)
-def overlaps(shape, enorm, tag, radius, rbound, pos, ang, wnorm, woff):
+def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     """(i, j, δ) of every overlapping grain pair and grain–wall pair (j = −1 − wall)."""
     g = pos.shape[0]
+    work = np.empty((10, 7))
     e = np.zeros(0, np.int64)
     pi, pj, _, _, _, _, _ = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)),
                                         e, e, e)  # fmt: skip
@@ -459,9 +683,10 @@ def overlaps(shape, enorm, tag, radius, rbound, pos, ang, wnorm, woff):
             delta = radius[i] + radius[j] - dist
         else:
             delta = polygon_pair(
-                shape, enorm, i, j, pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
+                shape, enorm, corner, work, i, j,
+                pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
                 pos[j, 0], pos[j, 1], math.cos(ang[j]), math.sin(ang[j]), dx / dist, dy / dist,
-                -1, -1,
+                -1, -1, 0.0,
             )[0]  # fmt: skip
         if delta > 0.0:
             oi.append(i)
