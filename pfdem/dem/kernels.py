@@ -535,10 +535,10 @@ def advance(
             if dist2 >= rb * rb or dist2 == 0.0:
                 pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
                 continue
-            dist = math.sqrt(dist2)
             rstar = radius[i] * radius[j] / (radius[i] + radius[j])
             scale, spread = 1.0, 0.0
             if tag[i] == DISK and tag[j] == DISK:
+                dist = math.sqrt(dist2)
                 delta = radius[i] + radius[j] - dist
                 nx, ny = dx / dist, dy / dist
                 px = pos[i, 0] + (radius[i] - 0.5 * delta) * nx
@@ -546,6 +546,7 @@ def advance(
             else:
                 tx, ty = pn[p, 0], pn[p, 1]
                 if tx == 0.0 and ty == 0.0:
+                    dist = math.sqrt(dist2)
                     tx, ty = dx / dist, dy / dist
                 delta, nx, ny, px, py, pka[p], pkb[p], scale, spread = polygon_pair(
                     shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
