@@ -113,7 +113,7 @@ def _soft_top(work, n, tau):
 
     H solves Σ (1 + (x_i − H)/τ)_+² = 1: symmetric, C¹, equal to the maximum when the others
     are τ below it, and at most τ(1 − 1/√n) above it; values below H − τ get weight 0, so
-    only those within τ of the top need to be present. τ ≤ 0: the plain maximum.
+    only those within τ of the top need to be present (τ > 0).
     """
     for m in range(n):
         work[m, 5] = -1.0  # not used yet
@@ -123,14 +123,9 @@ def _soft_top(work, n, tau):
         for m in range(n):
             if work[m, 5] < 0.0 and work[m, 0] > top:
                 top, at = work[m, 0], m
-        if cnt > 0 and (tau <= 0.0 or top <= h - tau):
+        if cnt > 0 and top <= h - tau:
             break
         work[at, 5] = 0.0
-        if tau <= 0.0:
-            h = top
-            work[at, 5] = 1.0
-            cnt = 1
-            continue
         if cnt == 0:
             first = top  # the sums are taken relative to the top value (no cancellation)
         u = top - first + tau
@@ -138,19 +133,15 @@ def _soft_top(work, n, tau):
         s2 += u * u
         cnt += 1
         h = first + (s1 - math.sqrt(max(s1 * s1 - cnt * (s2 - tau * tau), 0.0))) / cnt
-    if tau > 0.0:
-        total = 0.0
-        for m in range(n):
-            if work[m, 5] == 0.0:
-                work[m, 5] = max(tau + work[m, 0] - h, 0.0)
-                total += work[m, 5]
-            else:
-                work[m, 5] = 0.0
-        for m in range(n):
-            work[m, 5] /= total
-    else:
-        for m in range(n):
-            work[m, 5] = max(work[m, 5], 0.0)
+    total = 0.0
+    for m in range(n):
+        if work[m, 5] == 0.0:
+            work[m, 5] = max(tau + work[m, 0] - h, 0.0)
+            total += work[m, 5]
+        else:
+            work[m, 5] = 0.0
+    for m in range(n):
+        work[m, 5] /= total
     return h
 
 
