@@ -65,10 +65,10 @@ class Params:
         0.15, "1", "dissolvable surface / total surface (paper: 0.05 or 0.15)", gt=0.0, lt=1.0
     )
     disk_radii: tuple[float, ...] = param(
-        (360e-6, 330e-6, 270e-6, 240e-6), "m", "radius classes of dissolvable disks", gt=0.0
+        sample.DISK_RADII, "m", "radius classes of dissolvable disks", gt=0.0
     )
     square_sides: tuple[float, ...] = param(
-        (500e-6, 460e-6, 380e-6, 440e-6), "m", "side classes of dissolvable squares", gt=0.0
+        sample.SQUARE_SIDES, "m", "side classes of dissolvable squares", gt=0.0
     )
     dissolvable_fractions: tuple[float, ...] = param(
         (1 / 6, 1 / 3, 1 / 3, 1 / 6), "1", "number fraction of each dissolvable class", ge=0.0

@@ -93,6 +93,10 @@ def _place(radius: np.ndarray, width: float, height: float, rng: np.random.Gener
     return centres, height
 
 
+DISK_RADII = (360e-6, 330e-6, 270e-6, 240e-6)  # m, the paper's dissolvable disks
+SQUARE_SIDES = (500e-6, 460e-6, 380e-6, 440e-6)  # m, the paper's dissolvable squares
+
+
 def generate(
     material: MaterialParams,
     dem: DEMParams,
@@ -103,7 +107,7 @@ def generate(
     fractions: tuple[float, ...] = (1 / 6, 1 / 3, 1 / 3, 1 / 6),
     dissolvable_fraction: float = 0.15,
     dissolvable_shape: Literal["disk", "square"] = "disk",
-    dissolvable_sizes: tuple[float, ...] = (360e-6, 330e-6, 270e-6, 240e-6),
+    dissolvable_sizes: tuple[float, ...] | None = None,
     dissolvable_fractions: tuple[float, ...] = (1 / 6, 1 / 3, 1 / 3, 1 / 6),
     discretise: bool = True,
     n_vertices: int = 80,
@@ -113,7 +117,8 @@ def generate(
     loading_steps: int = 500_000,
 ) -> Sample:
     """Generate and load a sample (module docstring). Sizes in m: radii of the undissolvable
-    disks, radii (disks) or sides (squares) of the dissolvable grains; the line force on the
+    disks, radii (disks) or sides (squares) of the dissolvable grains (default: the paper's
+    classes for the shape, :data:`DISK_RADII` or :data:`SQUARE_SIDES`); the line force on the
     top wall is ``line_force_factor``·Y·R̄_u N/m. Without ``discretise`` the grains stay exact
     disks after the first loading (squares are then not allowed). ``loading_steps`` caps each
     loading (the first one compacts the loose packing by about half its height)."""
@@ -123,6 +128,8 @@ def generate(
         raise ValueError("square grains need discretise=True")
     if not 0.0 <= dissolvable_fraction < 1.0:
         raise ValueError(f"dissolvable_fraction must be in [0, 1), got {dissolvable_fraction}")
+    if dissolvable_sizes is None:
+        dissolvable_sizes = SQUARE_SIDES if dissolvable_shape == "square" else DISK_RADII
     ru, pu = np.asarray(radii, float), np.asarray(fractions, float)
     sd, pd = np.asarray(dissolvable_sizes, float), np.asarray(dissolvable_fractions, float)
     if ru.shape != pu.shape or sd.shape != pd.shape or np.any(ru <= 0) or np.any(sd <= 0):
