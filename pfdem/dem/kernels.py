@@ -108,6 +108,14 @@ def _world(shape, g, k, px, py, c, s):
 
 
 @njit(cache=True, fastmath=False)
+def _soft_pair(top, other, tau):
+    """:func:`_soft_top` of two values, top − τ < other ≤ top: (H, weight of top)."""
+    gap = top - other
+    a = 0.5 * (gap + math.sqrt(2.0 * tau * tau - gap * gap))
+    return tau + top - a, a / (2.0 * a - gap)
+
+
+@njit(cache=True, fastmath=False)
 def _soft_top(work, n, tau):
     """Smooth maximum H of the values work[:n, 0]; writes the weights ∂H/∂x_i to work[:n, 5].
 
@@ -271,13 +279,10 @@ def polygon_pair(
                 simple = not (near_n and near_p)
                 simple = simple and corner[g, kk, side] == o and corner[g, o, 1 - side] == kk
                 if simple:
-                    gap = h - ho
-                    a = 0.5 * (gap + math.sqrt(2.0 * tau * tau - gap * gap))
-                    top = tau + h - a
+                    top, w = _soft_pair(h, ho, tau)
                     oo = corner[g, o, side]
                     simple = shape[g, oo, 0] * dx + shape[g, oo, 1] * dy <= top - tau
                 if simple:
-                    w = a / (2.0 * a - gap)
                     h = top
                     ex, ey = shape[g, o, 0] - x, shape[g, o, 1] - y
                     var = w * (1.0 - w) * (dx * ey - dy * ex) ** 2
@@ -328,11 +333,9 @@ def polygon_pair(
                 r1 = m
             elif -work[m, 0] - best < tau:
                 r2 = m
-        gap = -work[r2, 0] - best
-        a = 0.5 * (gap + math.sqrt(2.0 * tau * tau - gap * gap))
-        d = best - tau + a
-        work[r1, 5] = a / (2.0 * a - gap)
-        work[r2, 5] = 1.0 - work[r1, 5]
+        top, w = _soft_pair(-best, work[r2, 0], tau)
+        d = -top
+        work[r1, 5], work[r2, 5] = w, 1.0 - w
     else:
         d = -_soft_top(work, count, tau)
     snx = sny = spx = spy = spn = svar = 0.0
