@@ -51,8 +51,12 @@ N_PRM = 13
 # status codes returned by :func:`advance`
 OK, NOT_FINITE = 0, 1
 
+# numpy's error model: a division by zero gives inf/NaN (caught by the finiteness check of
+# :func:`advance`) instead of a test before every division
+_compiled = njit(cache=True, error_model="numpy")
 
-@njit(cache=True, fastmath=False)
+
+@_compiled
 def _support(shape, g, dx, dy, k):
     """Index of the vertex of grain g farthest along the body-frame direction (dx, dy).
 
@@ -88,7 +92,7 @@ def _support(shape, g, dx, dy, k):
     return k
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _near_top(shape, g, k, dx, dy, top, tau):
     """Whether a neighbour of the support k (height ``top`` along d) is within τ of it; if
     not, no other vertex is (heights fall away from the support of a convex outline)."""
@@ -100,14 +104,14 @@ def _near_top(shape, g, k, dx, dy, top, tau):
     return shape[g, kp, 0] * dx + shape[g, kp, 1] * dy > top - tau
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _world(shape, g, k, px, py, c, s):
     """World coordinates of vertex k of grain g at position (px, py), angle (cos c, sin s)."""
     x, y = shape[g, k, 0], shape[g, k, 1]
     return px + c * x - s * y, py + s * x + c * y
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _soft_pair(top, other, tau):
     """:func:`_soft_top` of two values, top − τ < other ≤ top: (H, weight of top)."""
     gap = top - other
@@ -115,7 +119,7 @@ def _soft_pair(top, other, tau):
     return tau + top - a, a / (2.0 * a - gap)
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _soft_top(work, n, tau):
     """Smooth maximum H of the values work[:n, 0]; writes the weights ∂H/∂x_i to work[:n, 5].
 
@@ -153,7 +157,7 @@ def _soft_top(work, n, tau):
     return h
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _crest(shape, corner, work, g, k, dx, dy, tau):
     """Smooth maximum H of X·d over the vertices X of grain g, and the matching blend of them.
 
@@ -194,7 +198,7 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
     return h, px, py, max(ptt - pt * pt, 0.0)
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def polygon_pair(
     shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, tau
 ):  # fmt: skip
@@ -210,8 +214,10 @@ def polygon_pair(
 
     Round: supports A, B along n; candidates c are the planes of the edges at A and B, each
     scored by its overlap δ_c = depth of the other grain's deepest vertex beyond it (found by
-    climbing); repeated from the smallest until the supports stay. Each candidate pushes at
-    its penetrating vertex, which makes its force the exact gradient of U = ⅖kδ_c^{5/2}.
+    climbing), in the order of the lower bound (A − B)·c ≤ δ_c, which skips the climbs of the
+    planes that cannot come within τ of the best; repeated from the smallest until the
+    supports stay. Each candidate pushes at its penetrating vertex, which makes its force the
+    exact gradient of U = ⅖kδ_c^{5/2}.
     The deepest vertex and the smallest overlap are C¹ blends (:func:`_soft_top`, exact
     beyond τ), so U = ⅖kδ^{5/2} keeps a continuous gradient when the penetrating vertex or
     the winning edge changes; with the plain ones the torque jumps there by up to F_n times
@@ -233,12 +239,16 @@ def polygon_pair(
     if d <= -tau:  # a separating axis, even for the blend
         px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
         return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)
-    # candidates: rows of work (−δ_c, c_x, c_y, Q_x, Q_y, weight), Q the point of its force
     count = 0
     best = bqx = bqy = np.inf
     bvar = 0.0
     for _ in range(4):
         best, bux, buy, bka, bkb = np.inf, ux, uy, ka, kb
+        # the candidate planes facing n, sorted by the lower bound (A − B)·c ≤ δ_c of their
+        # overlap: once a bound is τ above the best overlap found, no later plane can blend
+        x, y = shape[j, kb, 0], shape[j, kb, 1]
+        abx = shape[i, ka, 0] - (ox + cr * x - sr * y)
+        aby = shape[i, ka, 1] - (oy + sr * x + cr * y)
         count = 0
         last_x = last_y = 0.0
         for m in range(4):
@@ -260,6 +270,19 @@ def polygon_pair(
             if cx * last_x + cy * last_y > 1.0 - 1e-12:
                 continue  # the same plane as the other edge at this vertex (a straight side)
             last_x, last_y = cx, cy
+            bound, r = abx * cx + aby * cy, count
+            while r > 0 and work[r - 1, 5] > bound:
+                for col in (1, 2, 5, 6):
+                    work[r, col] = work[r - 1, col]
+                r -= 1
+            work[r, 1], work[r, 2], work[r, 5], work[r, 6] = cx, cy, bound, m
+            count += 1
+        # rows of work: (−δ_c, c_x, c_y, Q_x, Q_y, weight, σ²_c), Q the point of its force
+        for r in range(count):
+            if work[r, 5] >= best + tau:
+                count = r
+                break
+            cx, cy, m = work[r, 1], work[r, 2], int(work[r, 6])
             # the other grain's deepest vertex beyond the plane: its support along d
             if m < 2:  # j, d = −c in j's frame
                 g, kk, dx, dy = j, kb, -(cr * cx + sr * cy), sr * cx - cr * cy
@@ -301,10 +324,7 @@ def polygon_pair(
                 qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
             if dc < best:
                 best, bux, buy, bka, bkb, bqx, bqy, bvar = dc, cx, cy, kac, kbc, qx, qy, var
-            if tau > 0.0:
-                work[count, 0], work[count, 1], work[count, 2] = -dc, cx, cy
-                work[count, 3], work[count, 4], work[count, 6] = qx, qy, var
-            count += 1
+            work[r, 0], work[r, 3], work[r, 4], work[r, 6] = -dc, qx, qy, var
         if best == np.inf:
             break
         moved = bka != ka or bkb != kb
@@ -360,7 +380,7 @@ def polygon_pair(
             pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, scale, svar)  # fmt: skip
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     """Hertz–Mindlin force of one contact; returns (F_n, F_t, new spring F_t, energy).
 
@@ -385,7 +405,7 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     kt = kt0
     if fs_t * ddt <= 0.0:
         ratio = abs(fs_t) / cap
-        kt = kt0 * (1.0 - ratio) ** (1.0 / 3.0) if ratio < 1.0 else 0.0
+        kt = kt0 * np.cbrt(1.0 - ratio) if ratio < 1.0 else 0.0
     fs_t = fs_t - kt * ddt
     ft = fs_t - damp * math.sqrt(mstar * kt) * vt
     if abs(ft) > cap:
@@ -395,7 +415,7 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     return fn, ft, fs_t, energy
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _rocking(delta, rstar, mstar, ystar, damp, spread):
     """Damping torque per unit relative spin (N·m·s) of a force shared by points of variance
     ``spread`` (m²) across n: the normal damping c √(m* S_n) of each point, summed, brakes
@@ -403,7 +423,7 @@ def _rocking(delta, rstar, mstar, ystar, damp, spread):
     return damp * math.sqrt(mstar * 2.0 * ystar * math.sqrt(rstar * delta)) * spread
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act):
     """Verlet list: pairs i < j whose bounding circles are closer than the skin.
 
@@ -450,7 +470,7 @@ def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, 
     return pi, pj, ft, nrm, ka, kb, act
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def _servo(deltas, ks, count, target, limit):
     """Wall move dz (along its normal) making Σ k (δ + dz)_+^{3/2} = target, |dz| ≤ limit."""
     if count == 0:
@@ -473,7 +493,7 @@ def _servo(deltas, ks, count, target, limit):
     return min(max(dz, -limit), limit)
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def advance(
     n_steps, prm,
     shape, enorm, corner, tag, radius, rbound, mass, inertia,
@@ -498,7 +518,8 @@ def advance(
     dt = prm[DT]
     force = np.zeros((g, 2))
     torque = np.zeros(g)
-    cos_a, sin_a = np.empty(g), np.empty(g)
+    cos_a, sin_a = np.ones(g), np.zeros(g)
+    rotate = np.any(tag != DISK)  # disk pairs never need the body frame
     work = np.empty((10, 7))
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
     s_cnt = np.zeros(nw, np.int64)
@@ -516,7 +537,8 @@ def advance(
             builds += 1
             rebuild = False
         for a in range(g):
-            cos_a[a], sin_a[a] = math.cos(ang[a]), math.sin(ang[a])
+            if rotate:
+                cos_a[a], sin_a[a] = math.cos(ang[a]), math.sin(ang[a])
             force[a, 0], force[a, 1] = mass[a] * prm[GX], mass[a] * prm[GY]
             torque[a] = 0.0
         elastic = 0.0
@@ -659,7 +681,7 @@ def advance(
     return OK, n_steps, -1, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt
 
 
-@njit(cache=True, fastmath=False)
+@_compiled
 def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     """(i, j, δ) of every overlapping grain pair and grain–wall pair (j = −1 − wall)."""
     g = pos.shape[0]
