@@ -108,6 +108,14 @@ class DEMParams:
         "plane are C¹ blends within it, so torques do not jump (0: the plain common plane)",
         ge=0.0,
     )
+    overlap_smoothing: float = param(
+        0.05,
+        "1",
+        "smoothing length of polygon contacts / their overlap for a square, scaled by "
+        "(L/ρ)²/6 for other outlines (longest side L, radius of gyration ρ), where larger than "
+        "the above: keeps a face pressed flat from rocking at the integrator's stability limit",
+        ge=0.0,
+    )
     servo_step: float = param(
         1e-4,
         "1",

@@ -142,6 +142,33 @@ def test_tilted_square_lands_flat_and_comes_to_rest(tilt):
     assert s.walls.force[2] == pytest.approx(g.mass[0] * 1e4, rel=1e-4)
 
 
+def test_square_pressed_flat_on_a_wall_comes_to_rest():
+    """An 80-vertex square pressed onto a wall to δ ≈ 2.7 % of its side (as under the
+    oedometer load) settles flat with a steady wall force m·g. With the smoothing length a
+    fixed fraction of R* only (overlap_smoothing 0) the force jumps between the two corners of
+    the face: the square rocks at the stability limit of the integrator and never settles."""
+    tilt, g_acc = 0.01, 3e8
+    side = R * math.sqrt(math.pi)
+    lift = 0.5 * side * (math.cos(tilt) + math.sin(tilt)) * 1.001
+    g = dem.polygons(polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA,
+                     [0])  # fmt: skip
+    walls = dataclasses.replace(dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0),
+                                force_controlled=np.zeros(4, bool))  # fmt: skip
+    motion = {}
+    for smoothing in (DEMParams().overlap_smoothing, 0.0):
+        params = DEMParams(gravity=(0.0, -g_acc), overlap_smoothing=smoothing)
+        s = dem.run(g, walls, Contacts.empty(), MAT, params, 20000)
+        tr = s.trace
+        motion[smoothing] = ((tr.kinetic + tr.rotational) / tr.elastic).max()
+        if smoothing > 0.0:
+            assert s.contacts.overlap.max() / side == pytest.approx(0.027, rel=0.05)
+            assert s.grains.angle[0] + tilt == pytest.approx(0.0, abs=1e-9)
+            assert np.ptp(tr.wall_force[:, 2]) == pytest.approx(0.0, abs=1e-9 * g.mass[0] * g_acc)
+            assert tr.wall_force[-1, 2] == pytest.approx(g.mass[0] * g_acc, rel=1e-6)
+    assert motion[DEMParams().overlap_smoothing] < 1e-12
+    assert motion[0.0] > 1e-3
+
+
 def test_sliding_on_a_frictional_wall_decelerates_at_mu_g():
     """A disk sliding on the bottom wall under gravity g decelerates at μ_gw·g (Coulomb)."""
     g_acc, mu, v0 = 1000.0, 0.4, 0.5

@@ -127,12 +127,16 @@ class _Work:
         prm[kernels.GX], prm[kernels.GY] = dem.gravity
         prm[kernels.SKIN], prm[kernels.SERVO] = dem.skin * r_mean, dem.servo_step * r_mean
         prm[kernels.SMOOTH] = dem.contact_smoothing
+        prm[kernels.SMOOTH_D] = dem.overlap_smoothing
         self.prm = prm
         self.shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(self.shape, -1, axis=1) - self.shape
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
         self.enorm = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
         self.corner = _corners(self.shape)
+        side = np.take_along_axis(self.shape, self.corner[..., 1:], axis=1) - self.shape
+        longest2 = (side**2).sum(axis=-1).max(axis=-1)
+        self.facet = longest2 * grains.mass / (6.0 * grains.inertia)  # (L/ρ)²/6, kernels
         self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
         self.radius = np.ascontiguousarray(grains.radius, dtype=float)
         outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
@@ -159,13 +163,15 @@ class _Work:
         n = self.pi.shape[0]
         self.pka, self.pkb = -np.ones(n, np.int64), -np.ones(n, np.int64)
         self.pact = np.ones(n, np.int64)
-        self.pdel, self.pfn, self.ppt = np.zeros(n), np.zeros(n), np.zeros((n, 2))
+        self.pdel = contacts.overlap[pair][order].astype(float)
+        self.pfn, self.ppt = np.zeros(n), np.zeros((n, 2))
         self.wft, self.wka = np.zeros((g, w)), -np.ones((g, w), np.int64)
         self.wact = np.zeros((g, w), np.int64)
         wall = ~pair
         gi, wi = contacts.i[wall], -1 - contacts.j[wall]
         self.wft[gi, wi], self.wact[gi, wi] = contacts.tangential[wall], 1
         self.wdel, self.wfn, self.wpt = np.zeros((g, w)), np.zeros((g, w)), np.zeros((g, w, 2))
+        self.wdel[gi, wi] = contacts.overlap[wall]
         self.wforce = np.array(walls.force, dtype=float)
         self.rebuilds = 0
         self.steps = 0
@@ -175,8 +181,8 @@ class _Work:
         tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)))
         out = kernels.advance(
             n, self.prm,
-            self.shape, self.enorm, self.corner, self.tag, self.radius, self.rbound, self.mass,
-            self.inertia,
+            self.shape, self.enorm, self.corner, self.facet, self.tag, self.radius, self.rbound,
+            self.mass, self.inertia,
             self.pos, self.ang, self.vel, self.spin, self.pos_built,
             self.wnorm, self.woff, self.wctrl, self.wtarget,
             self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,

@@ -30,9 +30,17 @@ angle alone (the original rule) picks the wrong edge once the grains overlap: in
 normal cone the AB direction maximises the overlap. δ ≤ 0 along any candidate is a
 separating axis (no contact). Each candidate pushes at the vertex that penetrates it, the
 exact gradient of the Hertz energy; the deepest vertex and the winning plane are blended
-over the smoothing length τ = contact_smoothing·R* (C¹, exact beyond τ), so the torque does
-not jump when they change, and a face of many collinear vertices acts through its corners
+over the smoothing length τ (C¹, exact beyond τ), so the torque does not jump when they
+change, and a face of many collinear vertices acts through its corners
 (:func:`polygon_pair`). Wall contacts blend the deepest vertices the same way.
+
+τ = max(contact_smoothing·R*, overlap_smoothing·f·δ), δ the contact's overlap at the previous
+step and f = (L/ρ)²/6 of the grain with the larger one (L its longest side, ρ its radius of
+gyration: 1 for a square, 0.002 for an 80-gon). The second part keeps a face pressed flat
+stable: where the force moves from one end of a side to the other, the tilt meets a torque
+stiffness of about F·L²/τ, so ω_rock/ω_n ≈ √(4f·δ/τ); with τ a fixed fraction of R* a square
+lying on a wall rocked at the stability limit of the integrator (period ≈ 3 steps) and
+never settled.
 """
 
 from __future__ import annotations
@@ -45,8 +53,8 @@ from numba import njit
 DISK = 0  # must equal pfdem.state.DISK
 
 # slots of the parameter vector ``prm``
-DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH = range(13)
-N_PRM = 13
+DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D = range(14)
+N_PRM = 14
 
 # status codes returned by :func:`advance`
 OK, NOT_FINITE = 0, 1
@@ -424,11 +432,12 @@ def _rocking(delta, rstar, mstar, ystar, damp, spread):
 
 
 @_compiled
-def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act):
+def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del):
     """Verlet list: pairs i < j whose bounding circles are closer than the skin.
 
     A cell list (cells ≥ the largest bounding diameter + skin) finds the candidates; pairs are
-    sorted by key and the history of pairs already present in the old list is carried over.
+    sorted by key and the history of pairs already present in the old list is carried over
+    (tangential spring, normal, supports, active flag and overlap).
     """
     g = pos.shape[0]
     reach = 2.0 * rbound.max() + skin
@@ -457,7 +466,7 @@ def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, 
     key = np.sort(np.array(keys, dtype=np.int64)) if len(keys) else np.zeros(0, np.int64)
     p = key.shape[0]
     pi, pj = key // g, key % g
-    ft, nrm = np.zeros(p), np.zeros((p, 2))
+    ft, nrm, dl = np.zeros(p), np.zeros((p, 2)), np.zeros(p)
     ka, kb, act = -np.ones(p, np.int64), -np.ones(p, np.int64), np.zeros(p, np.int64)
     m = 0
     for q in range(old_i.shape[0]):
@@ -466,8 +475,8 @@ def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, 
             m += 1
         if m < p and key[m] == k_old:
             ft[m], nrm[m, 0], nrm[m, 1] = old_ft[q], old_n[q, 0], old_n[q, 1]
-            ka[m], kb[m], act[m] = old_ka[q], old_kb[q], old_act[q]
-    return pi, pj, ft, nrm, ka, kb, act
+            ka[m], kb[m], act[m], dl[m] = old_ka[q], old_kb[q], old_act[q], old_del[q]
+    return pi, pj, ft, nrm, ka, kb, act, dl
 
 
 @_compiled
@@ -496,7 +505,7 @@ def _servo(deltas, ks, count, target, limit):
 @_compiled
 def advance(
     n_steps, prm,
-    shape, enorm, corner, tag, radius, rbound, mass, inertia,
+    shape, enorm, corner, facet, tag, radius, rbound, mass, inertia,
     pos, ang, vel, spin, pos_built,
     wnorm, woff, wctrl, wtarget,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt,
@@ -509,7 +518,8 @@ def advance(
     ``rebuild`` on entry); grain–grain and grain–wall contacts and forces; the servo of the
     force-controlled walls; integration. Traces per step: translational and rotational
     kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy ``tr_el`` (J), wall forces
-    ``tr_wf`` (N) and offsets ``tr_wo`` (m).
+    ``tr_wf`` (N) and offsets ``tr_wo`` (m). ``facet`` (G,) is f = (L/ρ)²/6 of each outline
+    (module docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ.
 
     Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt);
     status NOT_FINITE names the first step and grain whose state stopped being finite.
@@ -528,11 +538,11 @@ def advance(
     half_skin2 = 0.25 * prm[SKIN] * prm[SKIN]
     for step in range(n_steps):
         if rebuild:
-            pi, pj, pft, pn, pka, pkb, pact = build_pairs(
-                pos, rbound, prm[SKIN], pi, pj, pft, pn, pka, pkb, pact
+            pi, pj, pft, pn, pka, pkb, pact, pdel = build_pairs(
+                pos, rbound, prm[SKIN], pi, pj, pft, pn, pka, pkb, pact, pdel
             )
             npair = pi.shape[0]
-            pdel, pfn, ppt = np.zeros(npair), np.zeros(npair), np.zeros((npair, 2))
+            pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
             pos_built[:, :] = pos
             builds += 1
             rebuild = False
@@ -567,7 +577,7 @@ def advance(
                 delta, nx, ny, px, py, pka[p], pkb[p], scale, spread = polygon_pair(
                     shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
                     pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p], pkb[p],
-                    prm[SMOOTH] * rstar,
+                    max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
                 )  # fmt: skip
             if delta <= 0.0:
                 pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
@@ -621,7 +631,8 @@ def advance(
                     k = _support(shape, a, dx, dy, wka[a, w])
                     wka[a, w] = k
                     bx, by = shape[a, k, 0], shape[a, k, 1]
-                    h, tau = bx * dx + by * dy, prm[SMOOTH] * radius[a]
+                    h = bx * dx + by * dy
+                    tau = max(prm[SMOOTH] * radius[a], prm[SMOOTH_D] * facet[a] * wdel[a, w])
                     if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
                         h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
                     delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
@@ -687,8 +698,8 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     g = pos.shape[0]
     work = np.empty((10, 7))
     e = np.zeros(0, np.int64)
-    pi, pj, _, _, _, _, _ = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)),
-                                        e, e, e)  # fmt: skip
+    pi, pj, _, _, _, _, _, _ = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)),
+                                           e, e, e, np.zeros(0))  # fmt: skip
     oi, oj, od = [], [], []
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
