@@ -89,6 +89,19 @@ def test_same_seed_same_sample_hash():
     assert a.square.sum() > 0 and (a.grains.kind == 1).sum() == a.square.sum()
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_square_sample_reaches_both_equilibria(seed):
+    """80 grains, 15 % squares of the paper's sides: both loadings converge well within the
+    cap (with the smoothing length tied to the fixed R* alone, seeds 1 and 2 ran into it: a
+    square pressed flat rocked at the stability limit, see test_dem_engine)."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s = sample.generate(MAT, DEMParams(), np.random.default_rng(seed), n_grains=80,
+                            dissolvable_shape="square", loading_steps=200_000)  # fmt: skip
+    assert all(stage.converged for stage in s.stages)
+    assert s.stages[1].steps < 50_000
+    assert s.square.sum() == 21
+
 
 def test_polygon_grain_mass_inertia_and_world_outline():
     """Square of side L, σ: m = σL², I = σL⁴/6; the world outline is rebuilt exactly."""
