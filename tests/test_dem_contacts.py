@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from pfdem.dem import kernels
-from pfdem.dem.engine import _corners
+from pfdem.dem.engine import _corners, _turns
 from pfdem.geometry import polygon
 
 
-def _pair(shapes, pos, ang, trial=None, tau=0.0):
+def _pair(shapes, pos, ang, trial=None, tau=0.0, warm=(-1, -1)):
     """polygon_pair of grains 0 and 1: shapes (2, V, 2), pos (2, 2), ang (2,), smoothing
-    length tau (m); returns (δ, n, P, s)."""
+    length tau (m), warm-start supports; returns (δ, n, P, s, supports)."""
     shape = np.ascontiguousarray(shapes, dtype=float)
     edge = np.roll(shape, -1, axis=1) - shape
     enorm = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
@@ -22,11 +22,12 @@ def _pair(shapes, pos, ang, trial=None, tau=0.0):
     u = pos[1] - pos[0]
     n = u / np.linalg.norm(u) if trial is None else trial
     c, s = np.cos(ang), np.sin(ang)
+    wide = bool((_turns(shape) > kernels.SHARP_TURN).any())
     out = kernels.polygon_pair(
-        shape, enorm, _corners(shape), np.empty((10, 7)), 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
-        n[0], n[1], -1, -1, tau,
+        shape, enorm, _corners(shape), np.empty((14, 8)), 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
+        n[0], n[1], warm[0], warm[1], tau, wide,
     )  # fmt: skip
-    return out[0], np.array(out[1:3]), np.array(out[3:5]), out[7]
+    return out[0], np.array(out[1:3]), np.array(out[3:5]), out[7], out[5:7]
 
 
 def _random_pair(rng, kind):
@@ -51,8 +52,8 @@ def test_polygon_contact_symmetric_under_swap(kind, tau):
     checked = 0
     for _ in range(200):
         shapes, pos, ang, _ = _random_pair(rng, kind)
-        d1, n1, p1, _ = _pair(shapes, pos, ang, tau=tau)
-        d2, n2, p2, _ = _pair(shapes[::-1], pos[::-1], ang[::-1], tau=tau)
+        d1, n1, p1, *_ = _pair(shapes, pos, ang, tau=tau)
+        d2, n2, p2, *_ = _pair(shapes[::-1], pos[::-1], ang[::-1], tau=tau)
         if d1 <= 0.0 and d2 <= 0.0:
             continue
         checked += 1
@@ -71,12 +72,57 @@ def test_polygon_contact_invariant_under_rotation(kind, tau):
         shapes, pos, ang, _ = _random_pair(rng, kind)
         alpha = rng.uniform(0, 2 * np.pi)
         rot = np.array([[np.cos(alpha), -np.sin(alpha)], [np.sin(alpha), np.cos(alpha)]])
-        d1, n1, p1, _ = _pair(shapes, pos, ang, tau=tau)
-        d2, n2, p2, _ = _pair(shapes, pos @ rot.T, ang + alpha, tau=tau)
+        d1, n1, p1, *_ = _pair(shapes, pos, ang, tau=tau)
+        d2, n2, p2, *_ = _pair(shapes, pos @ rot.T, ang + alpha, tau=tau)
         assert d2 == pytest.approx(d1, rel=1e-9, abs=1e-12)
         if d1 > 0.0:
             np.testing.assert_allclose(n2, rot @ n1, atol=1e-9)
             np.testing.assert_allclose(p2, rot @ p1, atol=1e-9)
+
+
+def _sat_overlap(shapes, pos, ang):
+    """Exact overlap of two convex polygons (m): the smallest over all edge normals of
+    max_i x·n − min_j x·n (separating-axis theorem)."""
+    c, s = np.cos(ang), np.sin(ang)
+    rot = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (2, 2, 2)
+    world = np.einsum("gab,gvb->gva", rot, shapes) + pos[:, None, :]
+    edge = np.roll(world, -1, axis=1) - world
+    normal = np.concatenate([edge[..., ::-1].reshape(-1, 2) * [1, -1]] * 2)
+    normal[len(normal) // 2 :] *= -1
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    return ((world[0] @ normal.T).max(0) - (world[1] @ normal.T).min(0)).min()
+
+
+def test_square_corner_against_80gon_tracks_the_common_plane():
+    """A square and an 80-gon approach from 5 µm apart to 3 µm of overlap while turning,
+    the plane and supports carried from step to step as in a run: δ equals the exact
+    overlap at every step in contact (with two candidate edges per grain the search stuck
+    at a neighbouring 80-gon edge in 12 % of these steps, δ off by up to 4 µm)."""
+    rng = np.random.default_rng(2)
+    shapes = np.concatenate([polygon.square(np.array([350e-6 * math.sqrt(2)]), 80, 0.0),
+                             polygon.disk(np.array([350e-6]), 80, 0.0)])  # fmt: skip
+    checked, worst = 0, 0.0
+    for _ in range(15):
+        th0, th1, phi = rng.uniform(0, 2 * np.pi, 3)
+        turn0, turn1, swing = rng.normal(0, 0.05, 3)
+        e0 = np.array([math.cos(phi), math.sin(phi)])
+        lo, hi = 0.0, 1.4e-3  # distance of first touch along e0
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            pos = np.array([[0.0, 0.0], mid * e0])
+            lo, hi = (mid, hi) if _sat_overlap(shapes, pos, np.array([th0, th1])) > 0 else (lo, mid)
+        trial, warm = e0, (-1, -1)
+        for t in np.linspace(0.0, 1.0, 150):
+            ang = np.array([th0 + turn0 * t, th1 + turn1 * t])
+            e = np.array([math.cos(phi + swing * t), math.sin(phi + swing * t)])
+            pos = np.array([[0.0, 0.0], (hi + 5e-6 - 8e-6 * t) * e])
+            delta, trial, _, _, warm = _pair(shapes, pos, ang, trial=trial, warm=warm)
+            exact = _sat_overlap(shapes, pos, ang)
+            if exact > 0.0:
+                checked += 1
+                worst = max(worst, abs(delta - exact))
+    assert checked > 1000
+    assert worst < 1e-15
 
 
 def test_80gon_overlap_matches_circles_within_discretisation_bound():
@@ -86,7 +132,7 @@ def test_80gon_overlap_matches_circles_within_discretisation_bound():
     for _ in range(500):
         shapes, pos, ang, r = _random_pair(rng, "disk")
         delta_circle = r.sum() - np.linalg.norm(pos[1] - pos[0])
-        d, n, _, _ = _pair(shapes, pos, ang)
+        d, n, _, *_ = _pair(shapes, pos, ang)
         bound = r.sum() * (1 - math.cos(math.pi / 80))
         assert delta_circle - bound - 1e-12 <= d <= delta_circle + 1e-12
         u = (pos[1] - pos[0]) / np.linalg.norm(pos[1] - pos[0])
@@ -105,7 +151,7 @@ def test_polygon_contact_force_is_the_gradient_of_the_overlap(kind, tau):
     checked, h = 0, 1e-7
     for _ in range(200):
         shapes, pos, ang, _ = _random_pair(rng, kind)
-        d, n, p, scale = _pair(shapes, pos, ang, tau=tau)
+        d, n, p, scale, _ = _pair(shapes, pos, ang, tau=tau)
         if d <= 1e-3:
             continue
         checked += 1
@@ -129,7 +175,7 @@ def test_square_face_contact_normal_is_face_normal():
     """Two aligned squares pressed face to face: n is the face normal, δ the face overlap."""
     shapes = polygon.square(np.array([1.0, 1.0]), 80)
     pos = np.array([[0.0, 0.0], [0.98, 0.1]])
-    d, n, p, _ = _pair(shapes, pos, np.zeros(2))
+    d, n, p, *_ = _pair(shapes, pos, np.zeros(2))
     assert d == pytest.approx(0.02, rel=1e-12)
     np.testing.assert_allclose(n, [1.0, 0.0], atol=1e-12)
     assert p[0] == pytest.approx(0.49, rel=1e-12)

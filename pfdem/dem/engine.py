@@ -87,17 +87,22 @@ def k0_series(walls: Walls, wall_force: np.ndarray, wall_offset: np.ndarray) -> 
         return np.where(s1 > 0.0, s2 / np.where(s1 > 0.0, s1, 1.0), np.nan)
 
 
+def _turns(shape: np.ndarray) -> np.ndarray:
+    """Exterior angle (rad) at every vertex of (G, V, 2) counter-clockwise outlines, (G, V)."""
+    before = shape - np.roll(shape, 1, axis=1)
+    after = np.roll(shape, -1, axis=1) - shape
+    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
+    dot = (before * after).sum(axis=-1)
+    return np.arctan2(cross, dot)
+
+
 def _corners(shape: np.ndarray) -> np.ndarray:
     """Previous and next corner of every vertex of (G, V, 2) outlines, (G, V, 2) int.
 
     Corners are the vertices where the outline turns (by more than 1e-6 rad); the others
     lie inside a straight side (a square given with many vertices).
     """
-    before = shape - np.roll(shape, 1, axis=1)
-    after = np.roll(shape, -1, axis=1) - shape
-    turn = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
-    size = np.linalg.norm(before, axis=-1) * np.linalg.norm(after, axis=-1)
-    is_corner = turn > 1e-6 * size
+    is_corner = _turns(shape) > 1e-6
     v = shape.shape[1]
     index = np.arange(2 * v)
     twice = np.concatenate([is_corner, is_corner], axis=1)
@@ -137,6 +142,7 @@ class _Work:
         side = np.take_along_axis(self.shape, self.corner[..., 1:], axis=1) - self.shape
         longest2 = (side**2).sum(axis=-1).max(axis=-1)
         self.facet = longest2 * grains.mass / (6.0 * grains.inertia)  # (L/ρ)²/6, kernels
+        self.sharp = (_turns(self.shape).max(axis=-1) > kernels.SHARP_TURN).astype(np.int64)
         self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
         self.radius = np.ascontiguousarray(grains.radius, dtype=float)
         outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
@@ -181,8 +187,8 @@ class _Work:
         tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)))
         out = kernels.advance(
             n, self.prm,
-            self.shape, self.enorm, self.corner, self.facet, self.tag, self.radius, self.rbound,
-            self.mass, self.inertia,
+            self.shape, self.enorm, self.corner, self.facet, self.sharp, self.tag, self.radius,
+            self.rbound, self.mass, self.inertia,
             self.pos, self.ang, self.vel, self.spin, self.pos_built,
             self.wnorm, self.woff, self.wctrl, self.wtarget,
             self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,

@@ -25,7 +25,13 @@ The common plane is chosen among the five candidates of the fast method of Nezam
 (2004) — the plane normal to AB and the four edges adjacent to A and B — by the defining
 property of the common plane (Cundall 1988): the one with the largest gap, i.e. the
 smallest overlap δ(n) = max_i x·n − min_j x·n, measured with the supports along each
-candidate; this is repeated from the winner until it stays (at most 4 rounds). Choosing by
+candidate; this is repeated from the winner until it stays (at most 4 rounds). Against a
+sharp corner (a square's) the two edges at each support are not enough: the corner's own
+edges are far from n, and when the plane is an edge of the other grain with its support at
+the wrong end, the edge beyond the other end is never tried and the search stops at a wrong
+local minimum (a square's corner against an 80-gon: 12 % of the contacts along an approach,
+δ off by up to 4 µm); a third edge per grain, beyond the higher neighbour of the support,
+closes that gap (``wide``). Choosing by
 angle alone (the original rule) picks the wrong edge once the grains overlap: inside one
 normal cone the AB direction maximises the overlap. δ ≤ 0 along any candidate is a
 separating axis (no contact). Each candidate pushes at the vertex that penetrates it, the
@@ -55,6 +61,10 @@ DISK = 0  # must equal pfdem.state.DISK
 # slots of the parameter vector ``prm``
 DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D = range(14)
 N_PRM = 14
+
+# exterior angle (rad) above which a corner is sharp: the common-plane search then keeps
+# three candidate edges per grain (an 80-gon turns by 0.079 at each vertex, a square by π/2)
+SHARP_TURN = 0.3
 
 # status codes returned by :func:`advance`
 OK, NOT_FINITE = 0, 1
@@ -172,14 +182,14 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
     (dx, dy) is a body-frame direction and k the support along it. The corners
     (``corner`` (G, V, 2): previous and next corner of each vertex) within τ of the top are
     blended by :func:`_soft_top`; vertices inside a straight side never stand out, so a side
-    of many collinear vertices counts as its two ends. Rows 4–8 of ``work`` (10, 7) are
+    of many collinear vertices counts as its two ends. Rows 8–12 of ``work`` (14, 8) are
     scratch space. Returns (H, X_x, X_y, σ²): σ² (m²) is the weighted variance of the
     blended vertices across d, for the damping of the rocking they share.
     """
     prev, nxt = corner[g, k, 0], corner[g, k, 1]
     first = k if corner[g, nxt, 0] == k else prev  # k inside a straight side: one of its ends
     top = shape[g, first, 0] * dx + shape[g, first, 1] * dy
-    work[4, 0], work[4, 3], work[4, 4] = top, shape[g, first, 0], shape[g, first, 1]
+    work[8, 0], work[8, 3], work[8, 4] = top, shape[g, first, 0], shape[g, first, 1]
     n = 1
     for side in range(2):
         v = first
@@ -190,11 +200,11 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
             hv = shape[g, v, 0] * dx + shape[g, v, 1] * dy
             if hv <= top - tau:
                 break
-            work[4 + n, 0], work[4 + n, 3], work[4 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
+            work[8 + n, 0], work[8 + n, 3], work[8 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
             n += 1
     if n == 1:
-        return top, work[4, 3], work[4, 4], 0.0
-    rows = work[4:9]
+        return top, work[8, 3], work[8, 4], 0.0
+    rows = work[8:13]
     h = _soft_top(rows, n, tau)
     px = py = pt = ptt = 0.0
     for m in range(n):
@@ -206,9 +216,10 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
     return h, px, py, max(ptt - pt * pt, 0.0)
 
 
-@_compiled
+# inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
+@njit(cache=True, error_model="numpy", inline="always")
 def polygon_pair(
-    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, tau
+    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, tau, wide
 ):  # fmt: skip
     """Common-plane contact of polygons i and j from the trial normal n (i towards j).
 
@@ -217,8 +228,9 @@ def polygon_pair(
     s·F_n·n) and the variance σ² (m²) across n of the blended points the force is shared by.
     δ ≤ 0: no contact, n is a separating axis (next step's trial). ``enorm`` (G, V, 2) holds
     the body-frame unit outward normal of edge (k, k+1), ``corner`` see :func:`_crest`,
-    ``work`` (10, 7) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
-    and maximum).
+    ``work`` (14, 8) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
+    and maximum); ``wide``: three candidate edges per grain instead of two (needed against
+    a sharp corner).
 
     Round: supports A, B along n; candidates c are the planes of the edges at A and B, each
     scored by its overlap δ_c = depth of the other grain's deepest vertex beyond it (found by
@@ -259,19 +271,32 @@ def polygon_pair(
         aby = shape[i, ka, 1] - (oy + sr * x + cr * y)
         count = 0
         last_x = last_y = 0.0
-        for m in range(4):
-            if m < 2:  # an edge of i, j's vertices beyond it
-                e = ka - 1 + m
-                if e < 0:
-                    e += nv
+        # per grain the edges at its support; against a sharp corner (``wide``) also the one
+        # beyond its higher neighbour: the corner's own edges are far from n, so both
+        # neighbours of the current plane (an edge at either end of which the support may
+        # sit) must be candidates, or the plane sticks at a wrong local minimum
+        first_i, first_j = ka - 1, kb - 1
+        if wide:
+            kn, kp = ka + 1 if ka + 1 < nv else 0, ka - 1 if ka > 0 else nv - 1
+            hn = shape[i, kn, 0] * ux + shape[i, kn, 1] * uy
+            first_i -= 0 if hn > shape[i, kp, 0] * ux + shape[i, kp, 1] * uy else 1
+            dx, dy = -(cr * ux + sr * uy), sr * ux - cr * uy
+            kn, kp = kb + 1 if kb + 1 < nv else 0, kb - 1 if kb > 0 else nv - 1
+            hn = shape[j, kn, 0] * dx + shape[j, kn, 1] * dy
+            first_j -= 0 if hn > shape[j, kp, 0] * dx + shape[j, kp, 1] * dy else 1
+        for m in range(6):
+            if not wide and (m == 2 or m == 5):
+                continue
+            if m < 3:  # an edge of i, j's vertices beyond it
+                e = first_i + m
+                e = e + nv if e < 0 else (e - nv if e >= nv else e)
                 cx, cy = enorm[i, e, 0], enorm[i, e, 1]
             else:  # an edge of j, i's vertices beyond it
-                e = kb - 3 + m
-                if e < 0:
-                    e += nv
+                e = first_j + m - 3
+                e = e + nv if e < 0 else (e - nv if e >= nv else e)
                 ex, ey = enorm[j, e, 0], enorm[j, e, 1]
                 cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
-            if m == 2:
+            if m == 3:
                 last_x = last_y = 0.0
             if cx * ux + cy * uy <= 0.0:
                 continue
@@ -280,19 +305,20 @@ def polygon_pair(
             last_x, last_y = cx, cy
             bound, r = abx * cx + aby * cy, count
             while r > 0 and work[r - 1, 5] > bound:
-                for col in (1, 2, 5, 6):
+                for col in (1, 2, 5, 6, 7):
                     work[r, col] = work[r - 1, col]
                 r -= 1
-            work[r, 1], work[r, 2], work[r, 5], work[r, 6] = cx, cy, bound, m
+            work[r, 1], work[r, 2], work[r, 5], work[r, 6], work[r, 7] = cx, cy, bound, m, e
             count += 1
-        # rows of work: (−δ_c, c_x, c_y, Q_x, Q_y, weight, σ²_c), Q the point of its force
+        # rows of work: (−δ_c, c_x, c_y, Q_x, Q_y, weight, σ²_c, edge), Q the point of its force
         for r in range(count):
             if work[r, 5] >= best + tau:
                 count = r
                 break
-            cx, cy, m = work[r, 1], work[r, 2], int(work[r, 6])
+            cx, cy, m, e = work[r, 1], work[r, 2], int(work[r, 6]), int(work[r, 7])
+            e1 = e + 1 if e + 1 < nv else 0
             # the other grain's deepest vertex beyond the plane: its support along d
-            if m < 2:  # j, d = −c in j's frame
+            if m < 3:  # j, d = −c in j's frame
                 g, kk, dx, dy = j, kb, -(cr * cx + sr * cy), sr * cx - cr * cy
             else:  # i, d = c
                 g, kk, dx, dy = i, ka, cx, cy
@@ -320,14 +346,16 @@ def polygon_pair(
                     x, y = x + (1.0 - w) * ex, y + (1.0 - w) * ey
                 else:
                     h, x, y, var = _crest(shape, corner, work, g, kk, dx, dy, tau)
-            if m < 2:
-                kac, kbc = ka, kk
-                dc = shape[i, ka, 0] * cx + shape[i, ka, 1] * cy - (ox * cx + oy * cy) + h
+            # the plane passes through the ends e, e + 1 of its edge; the owner's support
+            # moves there if it is not one of them
+            if m < 3:
+                kac, kbc = (ka if ka == e or ka == e1 else e), kk
+                dc = shape[i, e, 0] * cx + shape[i, e, 1] * cy - (ox * cx + oy * cy) + h
                 qx = ox + cr * x - sr * y + 0.5 * dc * cx
                 qy = oy + sr * x + cr * y + 0.5 * dc * cy
             else:
-                kac, kbc = kk, kb
-                bx, by = shape[j, kb, 0], shape[j, kb, 1]
+                kac, kbc = kk, (kb if kb == e or kb == e1 else e)
+                bx, by = shape[j, e, 0], shape[j, e, 1]
                 dc = h - ((ox + cr * bx - sr * by) * cx + (oy + sr * bx + cr * by) * cy)
                 qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
             if dc < best:
@@ -505,7 +533,7 @@ def _servo(deltas, ks, count, target, limit):
 @_compiled
 def advance(
     n_steps, prm,
-    shape, enorm, corner, facet, tag, radius, rbound, mass, inertia,
+    shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, inertia,
     pos, ang, vel, spin, pos_built,
     wnorm, woff, wctrl, wtarget,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt,
@@ -519,7 +547,8 @@ def advance(
     force-controlled walls; integration. Traces per step: translational and rotational
     kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy ``tr_el`` (J), wall forces
     ``tr_wf`` (N) and offsets ``tr_wo`` (m). ``facet`` (G,) is f = (L/ρ)²/6 of each outline
-    (module docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ.
+    (module docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ; ``sharp``
+    (G,) flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair).
 
     Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt);
     status NOT_FINITE names the first step and grain whose state stopped being finite.
@@ -530,7 +559,7 @@ def advance(
     torque = np.zeros(g)
     cos_a, sin_a = np.ones(g), np.zeros(g)
     rotate = np.any(tag != DISK)  # disk pairs never need the body frame
-    work = np.empty((10, 7))
+    work = np.empty((14, 8))
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
     s_cnt = np.zeros(nw, np.int64)
     wf = np.zeros(nw)
@@ -578,6 +607,7 @@ def advance(
                     shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
                     pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p], pkb[p],
                     max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
+                    sharp[i] or sharp[j],
                 )  # fmt: skip
             if delta <= 0.0:
                 pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
@@ -696,7 +726,7 @@ def advance(
 def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     """(i, j, δ) of every overlapping grain pair and grain–wall pair (j = −1 − wall)."""
     g = pos.shape[0]
-    work = np.empty((10, 7))
+    work = np.empty((14, 8))
     e = np.zeros(0, np.int64)
     pi, pj, _, _, _, _, _, _ = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)),
                                            e, e, e, np.zeros(0))  # fmt: skip
@@ -714,7 +744,7 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
                 shape, enorm, corner, work, i, j,
                 pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
                 pos[j, 0], pos[j, 1], math.cos(ang[j]), math.sin(ang[j]), dx / dist, dy / dist,
-                -1, -1, 0.0,
+                -1, -1, 0.0, True,
             )[0]  # fmt: skip
         if delta > 0.0:
             oi.append(i)
