@@ -125,6 +125,41 @@ def test_square_corner_against_80gon_tracks_the_common_plane():
     assert worst < 1e-15
 
 
+@pytest.mark.parametrize("kinds", [("square", "disk"), ("square", "square"), ("disk", "disk")])
+def test_contact_from_a_stale_normal_finds_the_exact_overlap(kinds):
+    """A trial normal up to 0.7 rad off (a pair back in reach after having moved apart, or a
+    step of violent motion): the search runs to the common plane, δ equals the exact
+    overlap in contact and is ≤ 0 when apart (when it stopped after four rounds, or when
+    the supports stayed although the plane had changed, it gave a separated square and
+    80-gon up to 10 µm of overlap, a one-step jump of their energy)."""
+    rng = np.random.default_rng(11)
+    r = 350e-6
+    make = {"square": lambda a: polygon.square(np.array([r * math.sqrt(2)]), 80, a),
+            "disk": lambda a: polygon.disk(np.array([r]), 80, a)}  # fmt: skip
+    checked = apart = 0
+    worst = 0.0
+    for _ in range(400):
+        shapes = np.concatenate([make[k](rng.uniform(0, np.pi)) for k in kinds])
+        ang, phi = rng.uniform(0, 2 * np.pi, 2), rng.uniform(0, 2 * np.pi)
+        e = np.array([math.cos(phi), math.sin(phi)])
+        lo, hi = 0.0, 3 * r  # distance of first touch along e
+        for _ in range(50):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _sat_overlap(shapes, np.array([[0, 0], mid * e]), ang) > 0 else (lo, mid)
+        pos = np.array([[0.0, 0.0], (hi + rng.uniform(-10e-6, 5e-6)) * e])
+        off = phi + rng.uniform(-0.7, 0.7)
+        delta = _pair(shapes, pos, ang, trial=np.array([math.cos(off), math.sin(off)]))[0]
+        exact = _sat_overlap(shapes, pos, ang)
+        if exact > 0.0:
+            checked += 1
+            worst = max(worst, abs(delta - exact))
+        else:
+            apart += 1
+            assert delta <= 0.0
+    assert checked > 200 and apart > 50
+    assert worst < 1e-15
+
+
 def test_80gon_overlap_matches_circles_within_discretisation_bound():
     """Inscribed 80-gons: δ_circle − (R1+R2)(1 − cos π/80) ≤ δ_poly ≤ δ_circle (+ round-off)."""
     rng = np.random.default_rng(5)

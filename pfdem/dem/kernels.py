@@ -25,7 +25,8 @@ The common plane is chosen among the five candidates of the fast method of Nezam
 (2004) — the plane normal to AB and the four edges adjacent to A and B — by the defining
 property of the common plane (Cundall 1988): the one with the largest gap, i.e. the
 smallest overlap δ(n) = max_i x·n − min_j x·n, measured with the supports along each
-candidate; this is repeated from the winner until it stays (at most 4 rounds). Against a
+candidate; this is repeated from the winner until it stays (each round goes downhill, so a
+trial normal far off, after a pair has been apart, still ends at the plane). Against a
 sharp corner (a square's) the two edges at each support are not enough: the corner's own
 edges are far from n, and when the plane is an edge of the other grain with its support at
 the wrong end, the edge beyond the other end is never tried and the search stops at a wrong
@@ -259,10 +260,10 @@ def polygon_pair(
     if d <= -tau:  # a separating axis, even for the blend
         px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
         return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)
-    count = 0
+    count = bm = be = 0
     best = bqx = bqy = np.inf
     bvar = 0.0
-    for _ in range(4):
+    for _ in range(2 * nv):  # δ does not grow from round to round; the cap only stops ties
         best, bux, buy, bka, bkb = np.inf, ux, uy, ka, kb
         # the candidate planes facing n, sorted by the lower bound (A − B)·c ≤ δ_c of their
         # overlap: once a bound is τ above the best overlap found, no later plane can blend
@@ -360,10 +361,16 @@ def polygon_pair(
                 qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
             if dc < best:
                 best, bux, buy, bka, bkb, bqx, bqy, bvar = dc, cx, cy, kac, kbc, qx, qy, var
+                bm, be = m, e
             work[r, 0], work[r, 3], work[r, 4], work[r, 6] = -dc, qx, qy, var
         if best == np.inf:
             break
         moved = bka != ka or bkb != kb
+        if wide and not moved:
+            # the third edge was chosen by the heights along the trial normal: only the
+            # middle one of the three has both neighbours among the candidates, else the
+            # plane may still go down to the missing one
+            moved = (be - (first_i if bm < 3 else first_j)) % nv != 1
         ux, uy, ka, kb = bux, buy, bka, bkb
         if not moved or best <= -tau:
             break
