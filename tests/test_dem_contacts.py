@@ -12,21 +12,26 @@ from pfdem.dem.engine import _corners, _turns
 from pfdem.geometry import polygon
 
 
-def _pair(shapes, pos, ang, trial=None, tau=0.0, warm=(-1, -1)):
-    """polygon_pair of grains 0 and 1: shapes (2, V, 2), pos (2, 2), ang (2,), smoothing
-    length tau (m), warm-start supports; returns (δ, n, P, s, supports)."""
+def _raw_pair(shapes, pos, ang, trial, tau, warm=(-1, -1), kept=(-1, 0.0)):
+    """kernels.polygon_pair of grains 0 and 1: shapes (2, V, 2), pos (2, 2), ang (2,), the
+    trial normal (2,), smoothing length tau (m), warm-start supports and the kept plane."""
     shape = np.ascontiguousarray(shapes, dtype=float)
     edge = np.roll(shape, -1, axis=1) - shape
     enorm = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
     enorm /= np.linalg.norm(enorm, axis=-1, keepdims=True)
-    u = pos[1] - pos[0]
-    n = u / np.linalg.norm(u) if trial is None else trial
     c, s = np.cos(ang), np.sin(ang)
     wide = bool((_turns(shape) > kernels.SHARP_TURN).any())
-    out = kernels.polygon_pair(
+    return kernels.polygon_pair(
         shape, enorm, _corners(shape), np.empty((14, 8)), 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
-        n[0], n[1], warm[0], warm[1], tau, wide,
+        trial[0], trial[1], warm[0], warm[1], kept[0], kept[1], tau, wide,
     )  # fmt: skip
+
+
+def _pair(shapes, pos, ang, trial=None, tau=0.0, warm=(-1, -1)):
+    """:func:`_raw_pair` from the centre line (or ``trial``); returns (δ, n, P, s, supports)."""
+    u = pos[1] - pos[0]
+    n = u / np.linalg.norm(u) if trial is None else trial
+    out = _raw_pair(shapes, pos, ang, n, tau, warm)
     return out[0], np.array(out[1:3]), np.array(out[3:5]), out[7], out[5:7]
 
 
@@ -158,6 +163,36 @@ def test_contact_from_a_stale_normal_finds_the_exact_overlap(kinds):
             assert delta <= 0.0
     assert checked > 200 and apart > 50
     assert worst < 1e-15
+
+
+def test_kept_plane_gives_the_result_of_the_full_search():
+    """80-gon contacts sliding and turning in small random steps, as in a run: while the gap
+    of the kept plane, lowered each step by twice the bound of the move, stays above τ,
+    the plane is scored alone, and δ, n, P, s and σ² equal those of the full search bit for
+    bit, also where the slide carries the contact onto the next edge."""
+    rng = np.random.default_rng(12)
+    kept = steps = 0
+    for _ in range(100):
+        shapes, pos, ang, r = _random_pair(rng, "disk")
+        tau = 5e-4 * r.prod() / r.sum()
+        reach = np.linalg.norm(shapes, axis=-1).max(axis=-1).sum()
+        u = (pos[1] - pos[0]) / np.linalg.norm(pos[1] - pos[0])
+        slide = rng.choice([-1.0, 1.0]) * rng.uniform(0.0, 3e-4) * np.array([-u[1], u[0]])
+        out = _raw_pair(shapes, pos, ang, u, tau)
+        for _ in range(150):
+            if out[0] <= 0.0:
+                break
+            move, turn = slide + rng.normal(0.0, 3e-5, 2), rng.normal(0.0, 3e-6, 2)
+            pos, ang = pos + np.array([[0.0, 0.0], move]), ang + turn
+            gap = out[10] - 2.0 * (np.abs(move).sum() + 2.0 * np.abs(turn).sum() * reach)
+            trial, warm = out[1:3], out[5:7]
+            fast = _raw_pair(shapes, pos, ang, trial, tau, warm, (out[9], gap))
+            full = _raw_pair(shapes, pos, ang, trial, tau, warm)
+            assert fast[:5] + fast[7:9] == full[:5] + full[7:9]
+            kept += out[9] >= 0 and gap > tau
+            steps += 1
+            out = fast
+    assert steps > 5000 and kept > 0.1 * steps
 
 
 def test_80gon_overlap_matches_circles_within_discretisation_bound():

@@ -170,6 +170,7 @@ class _Work:
         self.pka, self.pkb = -np.ones(n, np.int64), -np.ones(n, np.int64)
         self.pact = np.ones(n, np.int64)
         self.pdel = contacts.overlap[pair][order].astype(float)
+        self.pwin, self.pgap = -np.ones(n, np.int64), np.zeros(n)
         self.pfn, self.ppt = np.zeros(n), np.zeros((n, 2))
         self.wft, self.wka = np.zeros((g, w)), -np.ones((g, w), np.int64)
         self.wact = np.zeros((g, w), np.int64)
@@ -192,13 +193,13 @@ class _Work:
             self.pos, self.ang, self.vel, self.spin, self.pos_built,
             self.wnorm, self.woff, self.wctrl, self.wtarget,
             self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
-            self.pdel, self.pfn, self.ppt,
+            self.pdel, self.pwin, self.pgap, self.pfn, self.ppt,
             self.wft, self.wka, self.wact, self.wdel, self.wfn, self.wpt,
             True, tr.kinetic, tr.rotational, tr.elastic, tr.wall_force, tr.wall_offset,
         )  # fmt: skip
         status, step, grain, builds = out[:4]
         (self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
-         self.pdel, self.pfn, self.ppt) = out[4:]  # fmt: skip
+         self.pdel, self.pwin, self.pgap, self.pfn, self.ppt) = out[4:]  # fmt: skip
         self.rebuilds += builds
         if status == kernels.NOT_FINITE:
             ident = int(self.grains.ident[grain])

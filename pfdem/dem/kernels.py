@@ -39,7 +39,10 @@ separating axis (no contact). Each candidate pushes at the vertex that penetrate
 exact gradient of the Hertz energy; the deepest vertex and the winning plane are blended
 over the smoothing length τ (C¹, exact beyond τ), so the torque does not jump when they
 change, and a face of many collinear vertices acts through its corners
-(:func:`polygon_pair`). Wall contacts blend the deepest vertices the same way.
+(:func:`polygon_pair`). Wall contacts blend the deepest vertices the same way. A contact
+whose search ended on one plane keeps it, scored alone (one climb instead of the search)
+until the motion since may have brought a plane that could take over within τ of it: the
+same result, bit for bit.
 
 τ = max(contact_smoothing·R*, overlap_smoothing·f·δ), δ the contact's overlap at the previous
 step and f = (L/ρ)²/6 of the grain with the larger one (L its longest side, ρ its radius of
@@ -220,14 +223,16 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
 # inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
 @njit(cache=True, error_model="numpy", inline="always")
 def polygon_pair(
-    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, tau, wide
+    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb,
+    win, gap, tau, wide,
 ):  # fmt: skip
     """Common-plane contact of polygons i and j from the trial normal n (i towards j).
 
-    Returns (δ, n_x, n_y, P_x, P_y, ka, kb, s, σ²): overlap, unit normal, contact point, the
-    support indices on i and j, the length s ≤ 1 of the force direction (the force on j is
-    s·F_n·n) and the variance σ² (m²) across n of the blended points the force is shared by.
-    δ ≤ 0: no contact, n is a separating axis (next step's trial). ``enorm`` (G, V, 2) holds
+    Returns (δ, n_x, n_y, P_x, P_y, ka, kb, s, σ², win, gap): overlap, unit normal, contact
+    point, the support indices on i and j, the length s ≤ 1 of the force direction (the
+    force on j is s·F_n·n), the variance σ² (m²) across n of the blended points the force is
+    shared by, and the kept plane (below). δ ≤ 0: no contact, n is a separating axis (next
+    step's trial). ``enorm`` (G, V, 2) holds
     the body-frame unit outward normal of edge (k, k+1), ``corner`` see :func:`_crest`,
     ``work`` (14, 8) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
     and maximum); ``wide``: three candidate edges per grain instead of two (needed against
@@ -245,22 +250,43 @@ def polygon_pair(
     an edge length, a square rocks on its face for ever and rotations heat up. The blend is
     returned as one force along n through P, placed on its line of action. Everything is
     computed in i's body frame (j placed by its relative position and rotation).
+
+    Kept plane: when the search ends on one plane with no other within τ (no plane blend;
+    not ``wide``), ``win`` is its edge (k: edge k of i, V + k: edge k of j) and ``gap`` (m)
+    how far above it the planes are that could take over: its two neighbours on its owner
+    and the two edges at the other grain's support, its neighbours among the edges of the
+    Minkowski difference, between which the overlap has no lower minimum. The caller lowers
+    ``gap`` every step by twice a bound of how far any overlap can have moved; while it is
+    above τ (and ``win`` ≥ 0), the kept plane is scored alone, a round of one candidate
+    that returns if the other grain's deepest vertex stayed: one climb instead of the
+    search, with the same result.
     """
     nv = shape.shape[1]
     # j's placement and the trial normal in i's body frame
     wx, wy = pjx - pix, pjy - piy
     ox, oy = ci * wx + si * wy, -si * wx + ci * wy
     cr, sr = cj * ci + sj * si, sj * ci - cj * si
-    ux, uy = ci * nx + si * ny, -si * nx + ci * ny
-    ka = _support(shape, i, ux, uy, ka)
-    kb = _support(shape, j, -(cr * ux + sr * uy), sr * ux - cr * uy, kb)
-    x, y = shape[j, kb, 0], shape[j, kb, 1]
-    bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
-    d = (shape[i, ka, 0] - bx) * ux + (shape[i, ka, 1] - by) * uy
-    if d <= -tau:  # a separating axis, even for the blend
-        px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
-        return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)
-    count = bm = be = 0
+    keep = win >= 0 and gap > tau
+    d = np.inf
+    if keep:  # n = the kept plane
+        kw, ew = (0, win) if win < nv else (3, win - nv)
+        ux, uy = enorm[i, ew, 0], enorm[i, ew, 1]
+        if kw == 3:
+            ex, ey = enorm[j, ew, 0], enorm[j, ew, 1]
+            ux, uy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+    else:
+        ux, uy = ci * nx + si * ny, -si * nx + ci * ny
+        ka = _support(shape, i, ux, uy, ka)
+        kb = _support(shape, j, -(cr * ux + sr * uy), sr * ux - cr * uy, kb)
+        x, y = shape[j, kb, 0], shape[j, kb, 1]
+        bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
+        d = (shape[i, ka, 0] - bx) * ux + (shape[i, ka, 1] - by) * uy
+        if d <= -tau:  # a separating axis, even for the blend
+            px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
+            return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0,
+                    0.0, -1, 0.0)  # fmt: skip
+    count = bm = be = br = total = 0
+    straight = settled = False
     best = bqx = bqy = np.inf
     bvar = 0.0
     for _ in range(2 * nv):  # δ does not grow from round to round; the cap only stops ties
@@ -271,47 +297,54 @@ def polygon_pair(
         abx = shape[i, ka, 0] - (ox + cr * x - sr * y)
         aby = shape[i, ka, 1] - (oy + sr * x + cr * y)
         count = 0
+        straight = False
         last_x = last_y = 0.0
         # per grain the edges at its support; against a sharp corner (``wide``) also the one
         # beyond its higher neighbour: the corner's own edges are far from n, so both
         # neighbours of the current plane (an edge at either end of which the support may
         # sit) must be candidates, or the plane sticks at a wrong local minimum
         first_i, first_j = ka - 1, kb - 1
-        if wide:
-            kn, kp = ka + 1 if ka + 1 < nv else 0, ka - 1 if ka > 0 else nv - 1
-            hn = shape[i, kn, 0] * ux + shape[i, kn, 1] * uy
-            first_i -= 0 if hn > shape[i, kp, 0] * ux + shape[i, kp, 1] * uy else 1
-            dx, dy = -(cr * ux + sr * uy), sr * ux - cr * uy
-            kn, kp = kb + 1 if kb + 1 < nv else 0, kb - 1 if kb > 0 else nv - 1
-            hn = shape[j, kn, 0] * dx + shape[j, kn, 1] * dy
-            first_j -= 0 if hn > shape[j, kp, 0] * dx + shape[j, kp, 1] * dy else 1
-        for m in range(6):
-            if not wide and (m == 2 or m == 5):
-                continue
-            if m < 3:  # an edge of i, j's vertices beyond it
-                e = first_i + m
-                e = e + nv if e < 0 else (e - nv if e >= nv else e)
-                cx, cy = enorm[i, e, 0], enorm[i, e, 1]
-            else:  # an edge of j, i's vertices beyond it
-                e = first_j + m - 3
-                e = e + nv if e < 0 else (e - nv if e >= nv else e)
-                ex, ey = enorm[j, e, 0], enorm[j, e, 1]
-                cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
-            if m == 3:
-                last_x = last_y = 0.0
-            if cx * ux + cy * uy <= 0.0:
-                continue
-            if cx * last_x + cy * last_y > 1.0 - 1e-12:
-                continue  # the same plane as the other edge at this vertex (a straight side)
-            last_x, last_y = cx, cy
-            bound, r = abx * cx + aby * cy, count
-            while r > 0 and work[r - 1, 5] > bound:
-                for col in (1, 2, 5, 6, 7):
-                    work[r, col] = work[r - 1, col]
-                r -= 1
-            work[r, 1], work[r, 2], work[r, 5], work[r, 6], work[r, 7] = cx, cy, bound, m, e
-            count += 1
-        # rows of work: (−δ_c, c_x, c_y, Q_x, Q_y, weight, σ²_c, edge), Q the point of its force
+        if keep:
+            work[0, 1], work[0, 2], work[0, 5], work[0, 6], work[0, 7] = ux, uy, -np.inf, kw, ew
+            count = 1
+        else:
+            if wide:
+                kn, kp = ka + 1 if ka + 1 < nv else 0, ka - 1 if ka > 0 else nv - 1
+                hn = shape[i, kn, 0] * ux + shape[i, kn, 1] * uy
+                first_i -= 0 if hn > shape[i, kp, 0] * ux + shape[i, kp, 1] * uy else 1
+                dx, dy = -(cr * ux + sr * uy), sr * ux - cr * uy
+                kn, kp = kb + 1 if kb + 1 < nv else 0, kb - 1 if kb > 0 else nv - 1
+                hn = shape[j, kn, 0] * dx + shape[j, kn, 1] * dy
+                first_j -= 0 if hn > shape[j, kp, 0] * dx + shape[j, kp, 1] * dy else 1
+            for m in range(6):
+                if not wide and (m == 2 or m == 5):
+                    continue
+                if m < 3:  # an edge of i, j's vertices beyond it
+                    e = first_i + m
+                    e = e + nv if e < 0 else (e - nv if e >= nv else e)
+                    cx, cy = enorm[i, e, 0], enorm[i, e, 1]
+                else:  # an edge of j, i's vertices beyond it
+                    e = first_j + m - 3
+                    e = e + nv if e < 0 else (e - nv if e >= nv else e)
+                    ex, ey = enorm[j, e, 0], enorm[j, e, 1]
+                    cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+                if m == 3:
+                    last_x = last_y = 0.0
+                if cx * ux + cy * uy <= 0.0:
+                    continue
+                if cx * last_x + cy * last_y > 1.0 - 1e-12:
+                    straight = True
+                    continue  # the same plane as the other edge at this vertex (a straight side)
+                last_x, last_y = cx, cy
+                bound, r = abx * cx + aby * cy, count
+                while r > 0 and work[r - 1, 5] > bound:
+                    for col in (1, 2, 5, 6, 7):
+                        work[r, col] = work[r - 1, col]
+                    r -= 1
+                work[r, 1], work[r, 2], work[r, 5], work[r, 6], work[r, 7] = cx, cy, bound, m, e
+                count += 1
+        # rows of work: (−δ_c, c_x, c_y, Q_x, Q_y, bound, σ²_c, edge), Q the point of its force
+        total = count
         for r in range(count):
             if work[r, 5] >= best + tau:
                 count = r
@@ -361,7 +394,7 @@ def polygon_pair(
                 qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
             if dc < best:
                 best, bux, buy, bka, bkb, bqx, bqy, bvar = dc, cx, cy, kac, kbc, qx, qy, var
-                bm, be = m, e
+                bm, be, br = m, e, r
             work[r, 0], work[r, 3], work[r, 4], work[r, 6] = -dc, qx, qy, var
         if best == np.inf:
             break
@@ -371,23 +404,51 @@ def polygon_pair(
             # middle one of the three has both neighbours among the candidates, else the
             # plane may still go down to the missing one
             moved = (be - (first_i if bm < 3 else first_j)) % nv != 1
+        if keep:  # the kept plane alone: done if the vertex beyond it stayed
+            if not moved and best > 0.0:
+                break
+            keep, moved = False, True  # else the search goes on from it
         ux, uy, ka, kb = bux, buy, bka, bkb
-        if not moved or best <= -tau:
+        settled = not moved
+        if settled or best <= -tau:
             break
     if best == np.inf or best <= -tau:  # no candidate faced n, or a separating axis
         x, y = shape[j, kb, 0], shape[j, kb, 1]
         px = 0.5 * (shape[i, ka, 0] + ox + cr * x - sr * y)
         py = 0.5 * (shape[i, ka, 1] + oy + sr * x + cr * y)
         return (min(d, best), ci * ux - si * uy, si * ux + ci * uy,
-                pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0)  # fmt: skip
+                pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0,
+                -1, 0.0)  # fmt: skip
     close = 0
     if tau > 0.0:
         for m in range(count):
             if -work[m, 0] - best < tau:
                 close += 1
+    if close <= 1 and not keep:  # a fresh search ends on one plane: can it be kept?
+        win, gap = -1, 0.0
+        if settled and not wide and not straight and best > 0.0:
+            # the other candidates: climbed, or their lower bound where the climb was skipped
+            gap = np.inf
+            for r in range(total):
+                if r != br:
+                    gap = min(gap, -work[r, 0] if r < count else work[r, 5])
+            # the owner's neighbour beyond the winner's other end, by the lower bound of its
+            # overlap (X_e − B)·c: the plane through its own edge, B the other's support
+            e = be - 1 if (be - (first_i if bm < 3 else first_j)) % nv == 0 else be + 1
+            e = e + nv if e < 0 else (e - nv if e >= nv else e)
+            kj, ki = (kb, e) if bm < 3 else (e, ka)
+            x, y = shape[j, kj, 0], shape[j, kj, 1]
+            bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
+            cx, cy = enorm[i, e, 0], enorm[i, e, 1]
+            if bm >= 3:
+                ex, ey = enorm[j, e, 0], enorm[j, e, 1]
+                cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+            if cx * ux + cy * uy < 1.0 - 1e-12:  # not on the winner's straight side
+                gap = min(gap, (shape[i, ki, 0] - bx) * cx + (shape[i, ki, 1] - by) * cy) - best
+                win = be if bm < 3 else nv + be
     if close <= 1:  # the others are τ or more above: the plain minimum, nothing to blend
         qx, qy = pix + ci * bqx - si * bqy, piy + si * bqx + ci * bqy
-        return best, ci * ux - si * uy, si * ux + ci * uy, qx, qy, ka, kb, 1.0, bvar
+        return best, ci * ux - si * uy, si * ux + ci * uy, qx, qy, ka, kb, 1.0, bvar, win, gap
     if close == 2:  # the usual tie of two planes, in closed form (as in _soft_top)
         r1 = r2 = -1
         for m in range(count):
@@ -420,7 +481,8 @@ def polygon_pair(
         t = (work[m, 4] - spy) * ux - (work[m, 3] - spx) * uy
         svar += work[m, 5] * t * t
     return (d, ci * ux - si * uy, si * ux + ci * uy,
-            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, scale, svar)  # fmt: skip
+            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, scale, svar,
+            -1, 0.0)  # fmt: skip
 
 
 @_compiled
@@ -467,12 +529,15 @@ def _rocking(delta, rstar, mstar, ystar, damp, spread):
 
 
 @_compiled
-def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del):
+def build_pairs(
+    pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del, old_win,
+    old_gap,
+):  # fmt: skip
     """Verlet list: pairs i < j whose bounding circles are closer than the skin.
 
     A cell list (cells ≥ the largest bounding diameter + skin) finds the candidates; pairs are
     sorted by key and the history of pairs already present in the old list is carried over
-    (tangential spring, normal, supports, active flag and overlap).
+    (tangential spring, normal, supports, active flag, overlap and kept plane).
     """
     g = pos.shape[0]
     reach = 2.0 * rbound.max() + skin
@@ -503,6 +568,7 @@ def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, 
     pi, pj = key // g, key % g
     ft, nrm, dl = np.zeros(p), np.zeros((p, 2)), np.zeros(p)
     ka, kb, act = -np.ones(p, np.int64), -np.ones(p, np.int64), np.zeros(p, np.int64)
+    win, gap = -np.ones(p, np.int64), np.zeros(p)
     m = 0
     for q in range(old_i.shape[0]):
         k_old = old_i[q] * g + old_j[q]
@@ -511,7 +577,8 @@ def build_pairs(pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, 
         if m < p and key[m] == k_old:
             ft[m], nrm[m, 0], nrm[m, 1] = old_ft[q], old_n[q, 0], old_n[q, 1]
             ka[m], kb[m], act[m], dl[m] = old_ka[q], old_kb[q], old_act[q], old_del[q]
-    return pi, pj, ft, nrm, ka, kb, act, dl
+            win[m], gap[m] = old_win[q], old_gap[q]
+    return pi, pj, ft, nrm, ka, kb, act, dl, win, gap
 
 
 @_compiled
@@ -543,7 +610,7 @@ def advance(
     shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, inertia,
     pos, ang, vel, spin, pos_built,
     wnorm, woff, wctrl, wtarget,
-    pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt,
+    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt,
     wft, wka, wact, wdel, wfn, wpt,
     rebuild, tr_kin, tr_rot, tr_el, tr_wf, tr_wo,
 ):  # fmt: skip
@@ -555,9 +622,11 @@ def advance(
     kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy ``tr_el`` (J), wall forces
     ``tr_wf`` (N) and offsets ``tr_wo`` (m). ``facet`` (G,) is f = (L/ρ)²/6 of each outline
     (module docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ; ``sharp``
-    (G,) flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair).
+    (G,) flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair);
+    ``pwin``, ``pgap`` are the kept planes of :func:`polygon_pair`.
 
-    Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt);
+    Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
+    pfn, ppt);
     status NOT_FINITE names the first step and grain whose state stopped being finite.
     """
     g, nw = pos.shape[0], woff.shape[0]
@@ -574,8 +643,8 @@ def advance(
     half_skin2 = 0.25 * prm[SKIN] * prm[SKIN]
     for step in range(n_steps):
         if rebuild:
-            pi, pj, pft, pn, pka, pkb, pact, pdel = build_pairs(
-                pos, rbound, prm[SKIN], pi, pj, pft, pn, pka, pkb, pact, pdel
+            pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap = build_pairs(
+                pos, rbound, prm[SKIN], pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap
             )
             npair = pi.shape[0]
             pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
@@ -595,7 +664,7 @@ def advance(
             dist2 = dx * dx + dy * dy
             rb = rbound[i] + rbound[j]
             if dist2 >= rb * rb or dist2 == 0.0:
-                pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
+                pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
                 continue
             rstar = radius[i] * radius[j] / (radius[i] + radius[j])
             scale, spread = 1.0, 0.0
@@ -610,14 +679,21 @@ def advance(
                 if tx == 0.0 and ty == 0.0:
                     dist = math.sqrt(dist2)
                     tx, ty = dx / dist, dy / dist
-                delta, nx, ny, px, py, pka[p], pkb[p], scale, spread = polygon_pair(
-                    shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
-                    pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p], pkb[p],
-                    max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
-                    sharp[i] or sharp[j],
+                if pwin[p] >= 0:  # any overlap changed by at most |Δd| + (|Δθ_i| + |Δθ_j|)·2r
+                    move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
+                    move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
+                    pgap[p] -= 2.0 * move * dt
+                delta, nx, ny, px, py, pka[p], pkb[p], scale, spread, pwin[p], pgap[p] = (
+                    polygon_pair(
+                        shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i],
+                        sin_a[i], pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p],
+                        pkb[p], pwin[p], pgap[p],
+                        max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
+                        sharp[i] or sharp[j],
+                    )
                 )  # fmt: skip
             if delta <= 0.0:
-                pact[p], pft[p], pdel[p], pfn[p] = 0, 0.0, 0.0, 0.0
+                pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
                 pn[p, 0], pn[p, 1] = nx, ny
                 continue
             fs_t = pft[p] * (pn[p, 0] * nx + pn[p, 1] * ny) if pact[p] else 0.0
@@ -719,14 +795,15 @@ def advance(
             ang[a] += spin[a] * dt
             if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
                     and math.isfinite(ang[a])):  # fmt: skip
-                return NOT_FINITE, step, a, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt
+                return (NOT_FINITE, step, a, builds,
+                        pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
             kinetic += 0.5 * mass[a] * (vel[a, 0] * vel[a, 0] + vel[a, 1] * vel[a, 1])
             rotation += 0.5 * inertia[a] * spin[a] * spin[a]
             ddx, ddy = pos[a, 0] - pos_built[a, 0], pos[a, 1] - pos_built[a, 1]
             if ddx * ddx + ddy * ddy > half_skin2:
                 rebuild = True
         tr_kin[step], tr_rot[step], tr_el[step] = kinetic, rotation, elastic
-    return OK, n_steps, -1, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pfn, ppt
+    return OK, n_steps, -1, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt
 
 
 @_compiled
@@ -735,8 +812,9 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     g = pos.shape[0]
     work = np.empty((14, 8))
     e = np.zeros(0, np.int64)
-    pi, pj, _, _, _, _, _, _ = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)),
-                                           e, e, e, np.zeros(0))  # fmt: skip
+    built = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)), e, e, e,
+                        np.zeros(0), e, np.zeros(0))  # fmt: skip
+    pi, pj = built[0], built[1]
     oi, oj, od = [], [], []
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
@@ -751,7 +829,7 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
                 shape, enorm, corner, work, i, j,
                 pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
                 pos[j, 0], pos[j, 1], math.cos(ang[j]), math.sin(ang[j]), dx / dist, dy / dist,
-                -1, -1, 0.0, True,
+                -1, -1, -1, 0.0, 0.0, True,
             )[0]  # fmt: skip
         if delta > 0.0:
             oi.append(i)
