@@ -679,7 +679,7 @@ def advance(
                 if tx == 0.0 and ty == 0.0:
                     dist = math.sqrt(dist2)
                     tx, ty = dx / dist, dy / dist
-                if pwin[p] >= 0:  # any overlap changed by at most |Δd| + (|Δθ_i| + |Δθ_j|)·2r
+                if pwin[p] >= 0:  # no overlap moved by more than |Δd| + 2(|Δθ_i| + |Δθ_j|)·rb
                     move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
                     move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
                     pgap[p] -= 2.0 * move * dt
