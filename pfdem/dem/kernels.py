@@ -400,10 +400,10 @@ def polygon_pair(
             break
         moved = bka != ka or bkb != kb
         if wide and not moved:
-            # the third edge was chosen by the heights along the trial normal: only the
-            # middle one of the three has both neighbours among the candidates, else the
+            # the third edge was chosen by the heights along the trial normal: only if the
+            # winner is the trial plane itself were both its neighbours candidates, else the
             # plane may still go down to the missing one
-            moved = (be - (first_i if bm < 3 else first_j)) % nv != 1
+            moved = bux * ux + buy * uy <= 1.0 - 1e-12
         if keep:  # the kept plane alone: done if the vertex beyond it stayed
             if not moved and best > 0.0:
                 break
