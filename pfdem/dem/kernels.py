@@ -220,6 +220,16 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
     return h, px, py, max(ptt - pt * pt, 0.0)
 
 
+@_compiled
+def _plane_normal(enorm, i, j, of_j, e, cr, sr):
+    """Unit normal (i's body frame, from i towards j) of the plane of edge e of j (``of_j``)
+    or of i; (cr, sr) is j's rotation relative to i."""
+    if not of_j:
+        return enorm[i, e, 0], enorm[i, e, 1]
+    ex, ey = enorm[j, e, 0], enorm[j, e, 1]
+    return -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+
+
 # inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
 @njit(cache=True, error_model="numpy", inline="always")
 def polygon_pair(
@@ -270,10 +280,7 @@ def polygon_pair(
     d = np.inf
     if keep:  # n = the kept plane
         kw, ew = (0, win) if win < nv else (3, win - nv)
-        ux, uy = enorm[i, ew, 0], enorm[i, ew, 1]
-        if kw == 3:
-            ex, ey = enorm[j, ew, 0], enorm[j, ew, 1]
-            ux, uy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+        ux, uy = _plane_normal(enorm, i, j, kw == 3, ew, cr, sr)
     else:
         ux, uy = ci * nx + si * ny, -si * nx + ci * ny
         ka = _support(shape, i, ux, uy, ka)
@@ -319,15 +326,10 @@ def polygon_pair(
             for m in range(6):
                 if not wide and (m == 2 or m == 5):
                     continue
-                if m < 3:  # an edge of i, j's vertices beyond it
-                    e = first_i + m
-                    e = e + nv if e < 0 else (e - nv if e >= nv else e)
-                    cx, cy = enorm[i, e, 0], enorm[i, e, 1]
-                else:  # an edge of j, i's vertices beyond it
-                    e = first_j + m - 3
-                    e = e + nv if e < 0 else (e - nv if e >= nv else e)
-                    ex, ey = enorm[j, e, 0], enorm[j, e, 1]
-                    cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+                # an edge of i with j's vertices beyond it (m < 3), or the reverse
+                e = first_i + m if m < 3 else first_j + m - 3
+                e = e + nv if e < 0 else (e - nv if e >= nv else e)
+                cx, cy = _plane_normal(enorm, i, j, m >= 3, e, cr, sr)
                 if m == 3:
                     last_x = last_y = 0.0
                 if cx * ux + cy * uy <= 0.0:
@@ -439,10 +441,7 @@ def polygon_pair(
             kj, ki = (kb, e) if bm < 3 else (e, ka)
             x, y = shape[j, kj, 0], shape[j, kj, 1]
             bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
-            cx, cy = enorm[i, e, 0], enorm[i, e, 1]
-            if bm >= 3:
-                ex, ey = enorm[j, e, 0], enorm[j, e, 1]
-                cx, cy = -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+            cx, cy = _plane_normal(enorm, i, j, bm >= 3, e, cr, sr)
             if cx * ux + cy * uy < 1.0 - 1e-12:  # not on the winner's straight side
                 gap = min(gap, (shape[i, ki, 0] - bx) * cx + (shape[i, ki, 1] - by) * cy) - best
                 win = be if bm < 3 else nv + be
