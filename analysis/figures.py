@@ -55,11 +55,33 @@ def _grid(count: int, width: float = 4.2, height: float = 3.4):
     return fig, axes[:count]
 
 
-def _band(ax, x, da: xr.DataArray, label_text: str, colour=None):
-    """Mean line and Q1–Q3 band over ``run`` of ``da`` (run, axis)."""
+def _band(ax, x, da: xr.DataArray, label_text: str, colour=None, converged=None):
+    """Mean line and Q1–Q3 band over ``run`` of ``da`` (run, axis); where ``converged``
+    (run, axis) is below 1 for any run, the mean is marked with a cross."""
     stats = band(da.to_dataset(name="v"), "v")
     line = ax.plot(x, stats["mean"], label=label_text, color=colour)[0]
     ax.fill_between(x, stats["q1"], stats["q3"], color=line.get_color(), alpha=0.25, lw=0)
+    _mark_not_converged(ax, x, stats["mean"].values, converged, line.get_color())
+
+
+def _mark_not_converged(ax, x, y, converged, colour):
+    """Crosses on ``y`` where a relaxation behind the point did not converge (an
+    interpolated record between a converged and a not converged one counts as not)."""
+    if converged is None:
+        return
+    bad = (np.asarray(converged) < 1.0).any(axis=0) if np.ndim(converged) == 2 else (
+        np.asarray(converged) < 1.0
+    )
+    if bad.any():
+        ax.plot(np.asarray(x)[bad], np.asarray(y)[bad], "x", color=colour, ms=6, mew=1.5,
+                label=f"not converged ({int(bad.sum())})")  # fmt: skip
+
+
+def _converged(ds: xr.Dataset, members, like: str):
+    """The ``converged`` records of ``members`` on the axis of ``like``, or None."""
+    if "converged" not in ds or ds["converged"].dims != ds[like].dims:
+        return None
+    return ds["converged"].isel(run=members).values
 
 
 def curves(
@@ -72,7 +94,8 @@ def curves(
 ) -> Path:
     """Mean and inter-quartile band over runs vs ``axis``. ``panels="variable"``: one panel
     per variable, one line per group of the ``by`` parameters; ``"group"``: one panel per
-    group, one line per variable (e.g. the contact counts by kind)."""
+    group, one line per variable (e.g. the contact counts by kind). Crosses mark the points
+    behind which a relaxation did not converge (``converged`` = 0 in a run)."""
     if panels not in ("variable", "group"):
         raise ValueError(f"panels must be 'variable' or 'group', got {panels!r}")
     groups = _groups(ds, by)
@@ -82,12 +105,14 @@ def curves(
     for ax, item in zip(axes, outer, strict=True):
         if panels == "variable":
             for text, members in groups:
-                _band(ax, x, ds[item].isel(run=members), text)
+                _band(ax, x, ds[item].isel(run=members), text,
+                      converged=_converged(ds, members, item))  # fmt: skip
             ax.set_ylabel(label(ds[item], item))
         else:
             text, members = item
             for var in variables:
-                _band(ax, x, ds[var].isel(run=members), ds[var].attrs.get("long_name", var))
+                _band(ax, x, ds[var].isel(run=members), ds[var].attrs.get("long_name", var),
+                      converged=_converged(ds, members, var))  # fmt: skip
             ax.set_title(text, fontsize="small")
             ax.set_ylabel(
                 label(ds[variables[0]], variables[0])
@@ -109,7 +134,9 @@ def runs(ds: xr.Dataset, var: str, axis: str, by: Sequence[str], out: str | Path
     low, high = np.nanmin(y), np.nanmax(y)
     for ax, (text, members) in zip(axes, groups, strict=True):
         for r in members:
-            ax.plot(x, y[r], lw=0.8)
+            line = ax.plot(x, y[r], lw=0.8)[0]
+            ok = _converged(ds, [r], var)
+            _mark_not_converged(ax, x, y[r], None if ok is None else ok[0], line.get_color())
         ax.set_ylim(low - 0.05 * (high - low), high + 0.05 * (high - low))
         ax.set_title(f"{text} ({len(members)} runs)", fontsize="small")
         ax.grid(alpha=0.3)

@@ -59,6 +59,7 @@ def execute(case, config: cfg.Config, state, run_path: Path, quiet: bool = False
     if state.iteration == 0:
         save(state)
         checkpoint.save(ckpt, state, config=config_yaml, version=__version__)
+    unconverged = _not_converged(netcdf.open_run(run_path))
     started = time.perf_counter()
     bar = tqdm(
         total=100,
@@ -74,8 +75,12 @@ def execute(case, config: cfg.Config, state, run_path: Path, quiet: bool = False
             save(state)
             if state.iteration % config.run.checkpoint_every == 0 or finished(state):
                 checkpoint.save(ckpt, state, config=config_yaml, version=__version__)
+            record = case.record(state)
+            unconverged += int(record.get("converged", 1) == 0)
             bar.n = min(100, round(100 * case.progress(state, config)))
-            bar.set_postfix(it=state.iteration, **_progress_postfix(case.record(state)))
+            bar.set_postfix(
+                it=state.iteration, not_converged=unconverged, **_progress_postfix(record)
+            )
     log.info(
         "%s: %d iterations in %.1f s, run file %s",
         config.case,
@@ -83,7 +88,19 @@ def execute(case, config: cfg.Config, state, run_path: Path, quiet: bool = False
         time.perf_counter() - started,
         run_path,
     )
+    if unconverged:
+        log.warning(
+            "%d of %d records were taken after a relaxation that did not converge "
+            "(converged = 0 in the run file; see 'pfdem info')",
+            unconverged,
+            state.iteration + 1,
+        )
     return state
+
+
+def _not_converged(run) -> int:
+    """Records of an opened run file whose relaxation did not converge."""
+    return int((run["converged"] == 0).sum()) if "converged" in run else 0
 
 
 def cmd_run(args) -> int:
@@ -183,6 +200,18 @@ def cmd_info(args) -> int:
     ]
     ckpt = checkpoint_path(Path(args.run))
     lines.append(f"checkpoint    {ckpt if ckpt.exists() else 'none'}")
+    if "converged" in run:
+        bad = np.flatnonzero(np.asarray(run["converged"]) == 0)
+        where = f"; not converged at iterations {bad.tolist()}" if bad.size else ""
+        lines.append(
+            f"relaxations   {run.sizes['iteration'] - bad.size} of {run.sizes['iteration']} "
+            f"converged (iteration 0: the sample build){where}"
+        )
+    if "unbalanced_force" in run and run["unbalanced_force"].size:
+        lines.append(
+            f"force balance largest unbalanced force {float(run['unbalanced_force'].max()):.2e}"
+            " of a relaxation (mean net force / mean contact force)"
+        )
     lines.append("last record:")
     for name, da in run.data_vars.items():
         if da.dims == ("iteration",) and da.size:

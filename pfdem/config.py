@@ -77,19 +77,45 @@ class DEMParams:
         0.125, "1", "time step as a fraction of the critical time step", gt=0.0, le=1.0
     )
     max_steps: int = param(
-        20000, "1", "step cap of one relaxation stage (ends it, flagged not converged)", ge=1
+        2_000_000, "1", "absolute step cap of one relaxation stage (ends it, not converged)", ge=1
+    )
+    max_crossings: float = param(
+        400.0,
+        "1",
+        "step cap of one relaxation in wave-crossing times of the oedometer box (ends it, "
+        "flagged not converged; boxes with a force-controlled top wall)",
+        gt=0.0,
     )
     kinetic_tolerance: float = param(
         1e-4,
         "1",
-        "equilibrium: kinetic energy below this fraction of the elastic energy in the contacts",
+        "equilibrium: kinetic energy below this fraction of the elastic energy in the contacts, "
+        "at every step of the window",
+        gt=0.0,
+    )
+    unbalanced_tolerance: float = param(
+        1e-2,
+        "1",
+        "equilibrium: mean net force on a grain below this fraction of the mean contact force, "
+        "at every step of the window",
         gt=0.0,
     )
     force_tolerance: float = param(
-        0.05, "1", "equilibrium: relative tolerance on the top-wall force", gt=0.0, lt=1.0
+        0.05,
+        "1",
+        "equilibrium: relative tolerance on the top-wall force, at every step of the window",
+        gt=0.0,
+        lt=1.0,
+    )
+    window_crossings: float = param(
+        1.0,
+        "1",
+        "equilibrium window in wave-crossing times of the oedometer box (the time a "
+        "compression wave at the target stress takes to cross its larger side)",
+        gt=0.0,
     )
     stability_window: int = param(
-        150, "1", "equilibrium: steps over which k0 and the top wall must be stable", ge=1
+        150, "1", "equilibrium: shortest window, steps (the window of other set-ups)", ge=1
     )
     k0_tolerance: float = param(
         0.05, "1", "equilibrium: allowed range of k0 over the window", gt=0.0
@@ -99,6 +125,12 @@ class DEMParams:
         "1",
         "equilibrium: allowed range of the top-wall position over the window / mean radius",
         gt=0.0,
+    )
+    on_not_converged: Literal["warn", "fail"] = param(
+        "warn",
+        "-",
+        "a relaxation that reaches its step cap: warn and go on (the record says converged = "
+        "0), or fail the run with an error",
     )
     skin: float = param(0.1, "1", "Verlet skin as a fraction of the mean radius", gt=0.0)
     contact_smoothing: float = param(
@@ -120,6 +152,13 @@ class DEMParams:
         1e-4,
         "1",
         "largest move of a force-controlled wall in one step / mean radius",
+        gt=0.0,
+    )
+    loading_servo_step: float = param(
+        1e-3,
+        "1",
+        "the same while the sample is built: the top wall compacts the loose packing at up to "
+        "this speed (the limit binds only far from the target force)",
         gt=0.0,
     )
     overlap_limit: float = param(

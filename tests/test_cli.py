@@ -31,6 +31,28 @@ def test_defaults_run_info(tmp_path, tiny_config):
     assert "k0" in pfdem("info", str(run)).stdout
 
 
+def test_relaxations_not_converged_are_counted_or_fail_the_run(tmp_path, tiny_config):
+    """A 10-step cap: the records say converged = 0, info counts them and names the
+    iterations; with dem.on_not_converged 'fail' the run stops with a one-line error."""
+    run = tmp_path / "ok.nc"
+    pfdem("run", str(tiny_config), "-o", str(run), "-q")
+    n = netcdf.open_run(run).sizes["iteration"]
+    assert f"relaxations   {n} of {n} converged" in pfdem("info", str(run)).stdout
+    capped = tmp_path / "capped.yaml"
+    capped.write_text(tiny_config.read_text().replace("max_steps: 2000000", "max_steps: 10"))
+    run = tmp_path / "capped.nc"
+    pfdem("run", str(capped), "-o", str(run), "-q")
+    ds = netcdf.open_run(run)
+    assert (ds["converged"] == 0).all() and (ds["dem_steps"][1:] == 10).all()
+    info = pfdem("info", str(run)).stdout
+    assert f"0 of {ds.sizes['iteration']} converged" in info and "iterations [0, 1," in info
+    failing = tmp_path / "fail.yaml"
+    failing.write_text(capped.read_text().replace("on_not_converged: warn", "on_not_converged: fail"))
+    done = pfdem("run", str(failing), "-o", str(tmp_path / "fail.nc"), "-q", check=False)
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "not converged after 10 steps" in done.stderr and "'fail'" in done.stderr
+
+
 def test_existing_run_file_is_not_overwritten(tmp_path, tiny_config):
     run = tmp_path / "r.nc"
     run.write_text("precious")

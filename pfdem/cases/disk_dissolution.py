@@ -73,6 +73,7 @@ class State:
     reference_height: float  # m, H₀
     dem_steps: int
     converged: bool
+    unbalanced: float  # 1, residual of the relaxation's force balance
     dt: float  # s
     dt_ratio: float
     wall_time: float  # s
@@ -97,10 +98,12 @@ def build(config: Config) -> State:
     grains = dataclasses.replace(made.grains, kind=kind)
     stage = dem.relax(grains, made.walls, made.contacts, config.material, config.dem)
     height = box(stage.walls)[3] - box(stage.walls)[2]
-    return _state(0, stage, grains.radius.copy(), height, time.perf_counter() - t0)
+    return _state(
+        0, stage, grains.radius.copy(), height, time.perf_counter() - t0, made.converged
+    )
 
 
-def _state(iteration, stage: dem.Stage, initial_radius, height, wall_time) -> State:
+def _state(iteration, stage: dem.Stage, initial_radius, height, wall_time, built=True) -> State:
     return State(
         iteration=iteration,
         grains=stage.grains,
@@ -109,7 +112,8 @@ def _state(iteration, stage: dem.Stage, initial_radius, height, wall_time) -> St
         initial_radius=initial_radius,
         reference_height=float(height),
         dem_steps=stage.steps,
-        converged=stage.converged,
+        converged=stage.converged and built,
+        unbalanced=stage.unbalanced,
         dt=stage.dt,
         dt_ratio=stage.dt_ratio,
         wall_time=wall_time,
@@ -160,6 +164,7 @@ def record(state: State) -> dict[str, float]:
         **oedometer.observables(g, state.walls, state.contacts, state.reference_height),
         "dem_steps": state.dem_steps,
         "converged": int(state.converged),
+        "unbalanced_force": state.unbalanced,
         "dt_dem": state.dt,
         "dt_ratio": state.dt_ratio,
         "wall_time_dem": state.wall_time,

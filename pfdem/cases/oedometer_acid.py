@@ -128,6 +128,7 @@ class State:
     lost_area: float  # m², detached pieces dropped so far (counted as dissolved)
     dem_steps: int
     converged: bool
+    unbalanced: float  # 1, residual of the relaxation's force balance
     dt: float  # s
     dt_ratio: float
     wall_time_dem: float  # s
@@ -178,7 +179,8 @@ def build(config: Config) -> State:
         initial_area=initial_area, dissolvable_ids=g.ident[diss],
         patch_radius=float(np.linalg.norm(g.shape[diss], axis=-1).max()),
         reference_height=float(y1 - y0), gain=1.0, size_reduction=0.0, removed=0,
-        lost_area=0.0, dem_steps=stage.steps, converged=stage.converged, dt=stage.dt,
+        lost_area=0.0, dem_steps=stage.steps, converged=stage.converged and made.converged,
+        unbalanced=stage.unbalanced, dt=stage.dt,
         dt_ratio=stage.dt_ratio, wall_time_dem=time.perf_counter() - t0, wall_time_pf=0.0,
         wall_time_coupling=0.0,
     )  # fmt: skip
@@ -235,7 +237,8 @@ def step(state: State, config: Config) -> State:
         gain=float(np.clip(gain, 0.25, 4.0)),
         size_reduction=achieved / _initial_dissolvable_radius(state),
         removed=int((~keep).sum()), lost_area=state.lost_area + float(result.lost_area.sum()),
-        dem_steps=stage.steps, converged=stage.converged, dt=stage.dt, dt_ratio=stage.dt_ratio,
+        dem_steps=stage.steps, converged=stage.converged, unbalanced=stage.unbalanced,
+        dt=stage.dt, dt_ratio=stage.dt_ratio,
         wall_time_dem=time.perf_counter() - t0, wall_time_pf=result.seconds_pf,
         wall_time_coupling=t_coupling,
     )  # fmt: skip
@@ -284,6 +287,7 @@ def record(state: State) -> dict[str, float]:
         "grains_removed": state.removed,
         "dem_steps": state.dem_steps,
         "converged": int(state.converged),
+        "unbalanced_force": state.unbalanced,
         "dt_dem": state.dt,
         "dt_ratio": state.dt_ratio,
         "wall_time_dem": state.wall_time_dem,

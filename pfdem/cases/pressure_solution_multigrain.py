@@ -164,6 +164,7 @@ class Measures:
     solute_moved: float  # m²
     dem_steps: int
     converged: bool
+    unbalanced: float  # 1, residual of the relaxation's force balance
     dt_dem: float  # s
     dt_ratio: float  # 1
     wall_time_dem: float  # s
@@ -319,7 +320,8 @@ def build(config: Config) -> State:
     measures = Measures(
         sphericity=_sphericity(outlines), eta_integral=float((fields.eta @ ctx.mass).sum()),
         solute_integral=0.0, dt_pf=0.0, interpolation_change=0.0, solute_moved=0.0,
-        dem_steps=stage.steps, converged=stage.converged, dt_dem=stage.dt,
+        dem_steps=stage.steps, converged=stage.converged and made.converged,
+        unbalanced=stage.unbalanced, dt_dem=stage.dt,
         dt_ratio=stage.dt_ratio, wall_time_dem=t1 - t0, wall_time_pf=0.0,
         wall_time_coupling=time.perf_counter() - t1,
     )  # fmt: skip
@@ -395,7 +397,8 @@ def step(state: State, config: Config) -> State:
         sphericity=roundness, eta_integral=float((fields.eta @ ctx.mass).sum()),
         solute_integral=float(ctx.mass @ fields.c), dt_pf=elapsed / len(diag.dt),
         interpolation_change=change, solute_moved=moved, dem_steps=stage.steps,
-        converged=stage.converged, dt_dem=stage.dt, dt_ratio=stage.dt_ratio,
+        converged=stage.converged, unbalanced=stage.unbalanced, dt_dem=stage.dt,
+        dt_ratio=stage.dt_ratio,
         wall_time_dem=t3 - t2, wall_time_pf=t1 - t0,
         wall_time_coupling=(t2 - t1) + (time.perf_counter() - t3),
     )  # fmt: skip
@@ -430,6 +433,7 @@ def record(state: State) -> dict[str, float]:
         "solute_moved": m.solute_moved,
         "dem_steps": m.dem_steps,
         "converged": int(m.converged),
+        "unbalanced_force": m.unbalanced,
         "dt_dem": m.dt_dem,
         "dt_ratio": m.dt_ratio,
         "wall_time_dem": m.wall_time_dem,

@@ -1,8 +1,8 @@
 """DEM stages: :func:`run` a fixed number of steps and :func:`relax` to equilibrium.
 
 Both take the frozen (Grains, Walls, Contacts), copy them into work arrays, call the compiled
-loop :func:`pfdem.dem.kernels.advance` in chunks of ``dem.stability_window`` steps and return
-a :class:`Stage` with the new frozen state. Python runs once per chunk, never per step.
+loop :func:`pfdem.dem.kernels.advance` in chunks and return a :class:`Stage` with the new
+frozen state. Python runs once per chunk, never per step.
 
 ==========  ==================================================================
 symbol      meaning
@@ -11,29 +11,35 @@ dt          time step = dt_fraction·Δt_crit, s
 E_k, E_el   translational kinetic energy and elastic contact energy, J
 k0          σ_II/σ_I = (mean of left and right wall forces / height)/(top force / width)
 R̄           mean Hertz radius of the grains, m
+t_c         wave-crossing time of the box (:func:`crossing_time`), s
+u           unbalanced force: mean |net force| on a grain / mean |contact force|
 ==========  ==================================================================
 
-Equilibrium (all at the end of a window): E_k < kinetic_tolerance·E_el; every
-force-controlled wall within force_tolerance of its target; over the window, the range of
-k0 (oedometer boxes with a servo top wall only) below k0_tolerance and the range of the
-servo-wall positions below wall_tolerance·R̄. Rotation is left out of E_k as in the original
+Equilibrium holds when, at every step of the last window: E_k < kinetic_tolerance·E_el,
+u < unbalanced_tolerance (the force-balance measure of established DEM codes), every
+force-controlled wall within force_tolerance of its target; and over the window the range
+of k0 (oedometer boxes with a servo top wall only) is below k0_tolerance and the range of
+the servo-wall positions below wall_tolerance·R̄. The window is window_crossings·t_c (at
+least stability_window steps) and is checked every quarter of it, so a stage stops neither
+on a transient nor later than a quarter window after equilibrium; the step cap is
+max_crossings·t_c, so both grow with the box. Rotation is left out of E_k as in the original
 code: a frictionless grain spinning in its cage does not load the packing (and keeps its
-spin). A stage that reaches ``max_steps`` first ends with ``converged=False`` and a
-warning, never an exception.
+spin); u still sees a grain that rocks. A stage that reaches its cap first ends with
+``converged=False`` and a warning (or a DEMError with ``on_not_converged: fail``).
 """
 
 from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from pfdem.config import DEMParams, MaterialParams
 from pfdem.dem import kernels
 from pfdem.dem.laws import critical_time_step, damping_coefficient, effective_moduli
-from pfdem.dem.walls import BOTTOM, LEFT, RIGHT, TOP
+from pfdem.dem.walls import BOTTOM, LEFT, RIGHT, TOP, box
 from pfdem.state import DISK, Contacts, Grains, Walls
 
 
@@ -50,6 +56,19 @@ class Trace:
     elastic: np.ndarray  # (S,) J      elastic energy stored in the contacts
     wall_force: np.ndarray  # (S, W) N total normal force on each wall
     wall_offset: np.ndarray  # (S, W) m wall offsets (x·n = offset)
+    unbalanced: np.ndarray  # (S,) 1   mean net force on a grain / mean contact force
+
+    def tail(self, n: int) -> Trace:
+        """The last ``n`` steps."""
+        return Trace(*(getattr(self, f.name)[-n:] for f in fields(self)))
+
+    @staticmethod
+    def join(first: Trace | None, second: Trace) -> Trace:
+        """``first`` followed by ``second`` (``first`` may be None)."""
+        if first is None:
+            return second
+        return Trace(*(np.concatenate([getattr(first, f.name), getattr(second, f.name)])
+                       for f in fields(second)))  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,6 +84,11 @@ class Stage:
     dt_critical: float  # s
     rebuilds: int  # Verlet-list builds
     trace: Trace  # last window
+
+    @property
+    def unbalanced(self) -> float:
+        """Largest unbalanced-force ratio over the last window (the residual of the stage)."""
+        return float(self.trace.unbalanced.max())
 
     @property
     def dt_ratio(self) -> float:
@@ -116,6 +140,31 @@ def _corners(shape: np.ndarray) -> np.ndarray:
     return np.stack([prev % v, nxt % v], axis=-1).astype(np.int64)
 
 
+FLAT_TURN = 0.02  # rad: a run of vertices turning by less than this in all is one face
+
+
+def _longest_face(shape: np.ndarray) -> np.ndarray:
+    """Longest face (m) of each of the (G, V, 2) outlines: the longest chord between two
+    vertices whose outline turns by less than FLAT_TURN in all between them, (G,).
+
+    A square's side, however many vertices it has, and also the side of a dissolved square,
+    whose contour turns a little at every vertex; an edge of an 80-gon (0.079 rad a vertex).
+    The face length sets how stiffly a grain pressed on it rocks (:mod:`pfdem.dem.kernels`).
+    """
+    turns = np.abs(_turns(shape))
+    v = shape.shape[1]
+    longest = np.linalg.norm(np.roll(shape, -1, axis=1) - shape, axis=-1).max(axis=-1)
+    bent = np.zeros(turns.shape)  # turning inside the run from vertex k to k + d
+    for d in range(2, v // 2 + 1):
+        bent = bent + np.roll(turns, -(d - 1), axis=1)
+        flat = bent < FLAT_TURN
+        if not flat.any():
+            break
+        chord = np.linalg.norm(np.roll(shape, -d, axis=1) - shape, axis=-1)
+        longest = np.maximum(longest, np.where(flat, chord, 0.0).max(axis=-1))
+    return longest
+
+
 class _Work:
     """Mutable work arrays of one stage (the only mutable object of the DEM)."""
 
@@ -139,8 +188,7 @@ class _Work:
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
         self.enorm = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
         self.corner = _corners(self.shape)
-        side = np.take_along_axis(self.shape, self.corner[..., 1:], axis=1) - self.shape
-        longest2 = (side**2).sum(axis=-1).max(axis=-1)
+        longest2 = _longest_face(self.shape) ** 2
         self.facet = longest2 * grains.mass / (6.0 * grains.inertia)  # (L/ρ)²/6, kernels
         self.sharp = (_turns(self.shape).max(axis=-1) > kernels.SHARP_TURN).astype(np.int64)
         self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
@@ -185,7 +233,8 @@ class _Work:
 
     def advance(self, n: int) -> Trace:
         w = self.woff.shape[0]
-        tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)))
+        tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)),
+                   np.zeros(n))  # fmt: skip
         out = kernels.advance(
             n, self.prm,
             self.shape, self.enorm, self.corner, self.facet, self.sharp, self.tag, self.radius,
@@ -196,6 +245,7 @@ class _Work:
             self.pdel, self.pwin, self.pgap, self.pfn, self.ppt,
             self.wft, self.wka, self.wact, self.wdel, self.wfn, self.wpt,
             True, tr.kinetic, tr.rotational, tr.elastic, tr.wall_force, tr.wall_offset,
+            tr.unbalanced,
         )  # fmt: skip
         status, step, grain, builds = out[:4]
         (self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
@@ -275,20 +325,61 @@ def time_step(grains: Grains, material: MaterialParams, dem: DEMParams) -> tuple
     return dem.dt_fraction * crit, crit
 
 
+def crossing_time(grains: Grains, walls: Walls, material: MaterialParams) -> float | None:
+    """Time (s) a compression wave at the target stress takes to cross the larger side of an
+    oedometer box; None for other walls (no force-controlled top wall, no target).
+
+    A chain of grains of mean radius R̄ and mass m̄ with the Hertz tangent stiffness S at the
+    mean contact force f = σ_I·2R̄ carries waves at c = 2R̄·√(S/m̄), S = 3f/(2δ),
+    f = k·δ^{3/2}, k = 4/3·Y*·√(R̄/2). The equilibrium window and the step cap are counted in
+    this time, so they grow with the box (a 150-step window was a fraction of one crossing at
+    3 000 grains).
+    """
+    if not (_is_box(walls) and walls.force_controlled[TOP] and walls.target_force[TOP] > 0.0):
+        return None
+    x0, x1, y0, y1 = box(walls)
+    r, m = float(grains.radius.mean()), float(grains.mass.mean())
+    force = walls.target_force[TOP] / (x1 - x0) * 2.0 * r
+    k = 4.0 / 3.0 * effective_moduli(material)[0] * math.sqrt(0.5 * r)
+    stiffness = 1.5 * force / (force / k) ** (2.0 / 3.0)
+    return max(x1 - x0, y1 - y0) / (2.0 * r * math.sqrt(stiffness / m))
+
+
 def _criteria(tr: Trace, walls: Walls, dem: DEMParams, r_mean: float) -> dict[str, bool]:
-    kin = tr.kinetic[-1] < dem.kinetic_tolerance * tr.elastic[-1]
+    """Which equilibrium criteria hold over the whole window ``tr``."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        kin = bool(np.all(tr.kinetic < dem.kinetic_tolerance * tr.elastic))
+    balance = bool(np.all(tr.unbalanced < dem.unbalanced_tolerance))
     ctrl = walls.force_controlled
     target = walls.target_force[ctrl]
-    force = bool(
-        np.all(np.abs(tr.wall_force[-1, ctrl] - target) <= dem.force_tolerance * target)
-    )
+    force = bool(np.all(np.abs(tr.wall_force[:, ctrl] - target) <= dem.force_tolerance * target))
     off = tr.wall_offset[:, ctrl]
     wall = bool(np.all(off.max(axis=0) - off.min(axis=0) <= dem.wall_tolerance * r_mean))
     k0_ok = True
     if _is_box(walls) and walls.force_controlled[TOP]:
         k0 = k0_series(walls, tr.wall_force, tr.wall_offset)
         k0_ok = bool(np.isfinite(k0).all() and k0.max() - k0.min() <= dem.k0_tolerance)
-    return {"kinetic energy": kin, "top force": force, "wall position": wall, "k0": k0_ok}
+    return {
+        "kinetic energy": kin, "force balance": balance, "top force": force,
+        "wall position": wall, "k0": k0_ok,
+    }  # fmt: skip
+
+
+def _limits(grains, walls, material, dem, dt, n_max) -> tuple[int, int]:
+    """(window, cap) in steps: ``window_crossings`` wave-crossing times of the box (at least
+    ``stability_window``) and, unless the caller set ``n_max``, ``max_crossings`` of them (at
+    most ``max_steps``); without an oedometer box ``stability_window`` and ``max_steps``. A
+    cap shorter than the window ends the stage not converged: equilibrium is judged over a
+    whole window or not at all."""
+    crossing = crossing_time(grains, walls, material)
+    cap = dem.max_steps if n_max is None else n_max
+    if crossing is None:
+        return dem.stability_window, cap
+    steps = crossing / dt
+    window = max(dem.stability_window, math.ceil(dem.window_crossings * steps))
+    if n_max is None:
+        cap = min(cap, max(window, math.ceil(dem.max_crossings * steps)))
+    return window, cap
 
 
 def _stage(grains, walls, contacts, material, dem, n_max, dt, until_equilibrium) -> Stage:
@@ -301,20 +392,32 @@ def _stage(grains, walls, contacts, material, dem, n_max, dt, until_equilibrium)
     _check_input(grains, walls, dem)
     work = _Work(grains, walls, contacts, material, dem, dt)
     r_mean = float(grains.radius.mean())
+    if until_equilibrium:
+        window, n_max = _limits(grains, walls, material, dem, dt, n_max)
+    else:
+        window = min(dem.stability_window, n_max)
+    # the criteria are checked every quarter window over the last whole window
+    chunk = max(1, window // 4) if until_equilibrium else window
     ok, tr = {}, None
     while work.steps < n_max:
-        tr = work.advance(min(dem.stability_window, n_max - work.steps))
+        tr = Trace.join(tr, work.advance(min(chunk, n_max - work.steps))).tail(window)
+        if until_equilibrium and work.steps < window:
+            continue
         ok = _criteria(tr, walls, dem, r_mean)
         if until_equilibrium and all(ok.values()):
             break
     converged = bool(ok) and all(ok.values())
     if until_equilibrium and not converged:
         failed = ", ".join(k for k, v in ok.items() if not v)
-        warnings.warn(
-            f"DEM relaxation not converged after {work.steps} steps ({failed} not met)",
-            RuntimeWarning,
-            stacklevel=3,
+        message = f"DEM relaxation not converged after {work.steps} steps " + (
+            f"({failed} not met over the last {window} steps; unbalanced force "
+            f"{tr.unbalanced.max():.2e})"
+            if ok
+            else f"(the cap is shorter than the equilibrium window of {window} steps)"
         )
+        if dem.on_not_converged == "fail":
+            raise DEMError(f"{message}; dem.on_not_converged is 'fail'")
+        warnings.warn(message, RuntimeWarning, stacklevel=3)
     g, w, c = work.state()
     return Stage(g, w, c, work.steps, converged, dt, crit, work.rebuilds, tr)
 
@@ -343,7 +446,9 @@ def relax(
     dem: DEMParams,
     max_steps: int | None = None,
 ) -> Stage:
-    """Steps until equilibrium (module docstring) or ``max_steps`` (default dem.max_steps);
-    not converging is reported by ``Stage.converged`` and a RuntimeWarning."""
-    n_max = dem.max_steps if max_steps is None else int(max_steps)
+    """Steps until equilibrium (module docstring) or ``max_steps`` (default: dem.max_crossings
+    wave-crossing times of an oedometer box, at most dem.max_steps); not converging is
+    reported by ``Stage.converged`` and a RuntimeWarning, or with dem.on_not_converged =
+    'fail' raised as a DEMError."""
+    n_max = None if max_steps is None else int(max_steps)
     return _stage(grains, walls, contacts, material, dem, n_max, None, True)

@@ -183,32 +183,41 @@ def _soft_top(work, n, tau):
 def _crest(shape, corner, work, g, k, dx, dy, tau):
     """Smooth maximum H of X·d over the vertices X of grain g, and the matching blend of them.
 
-    (dx, dy) is a body-frame direction and k the support along it. The corners
-    (``corner`` (G, V, 2): previous and next corner of each vertex) within τ of the top are
+    (dx, dy) is a body-frame direction and k the support along it. Every corner
+    (``corner`` (G, V, 2): previous and next corner of each vertex) within τ of the top is
     blended by :func:`_soft_top`; vertices inside a straight side never stand out, so a side
-    of many collinear vertices counts as its two ends. Rows 8–12 of ``work`` (14, 8) are
-    scratch space. Returns (H, X_x, X_y, σ²): σ² (m²) is the weighted variance of the
+    of many collinear vertices counts as its two ends. Rows 14 and on of ``work`` (14 + V, 8)
+    are scratch space. Returns (H, X_x, X_y, σ²): σ² (m²) is the weighted variance of the
     blended vertices across d, for the damping of the rocking they share.
+
+    All of them, however many: a face of many nearly collinear corners (the outline of a
+    dissolved square) has them all within τ, and a blend cut short after a few is not the
+    gradient of the energy (a square pressed on such a face gained energy and rocked for
+    ever, at any time step).
     """
     prev, nxt = corner[g, k, 0], corner[g, k, 1]
     first = k if corner[g, nxt, 0] == k else prev  # k inside a straight side: one of its ends
     top = shape[g, first, 0] * dx + shape[g, first, 1] * dy
-    work[8, 0], work[8, 3], work[8, 4] = top, shape[g, first, 0], shape[g, first, 1]
-    n = 1
+    work[14, 0], work[14, 3], work[14, 4] = top, shape[g, first, 0], shape[g, first, 1]
+    n, last = 1, first
     for side in range(2):
         v = first
-        for _ in range(2):
+        while True:
             v = corner[g, v, 1 - side]
-            if v == first:
+            if v == first or (side == 1 and v == last):
                 break
             hv = shape[g, v, 0] * dx + shape[g, v, 1] * dy
             if hv <= top - tau:
                 break
-            work[8 + n, 0], work[8 + n, 3], work[8 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
+            work[14 + n, 0], work[14 + n, 3], work[14 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
             n += 1
+            if side == 0:
+                last = v
+        if v == first:  # the whole outline is within τ
+            break
     if n == 1:
-        return top, work[8, 3], work[8, 4], 0.0
-    rows = work[8:13]
+        return top, work[14, 3], work[14, 4], 0.0
+    rows = work[14 : 14 + n]
     h = _soft_top(rows, n, tau)
     px = py = pt = ptt = 0.0
     for m in range(n):
@@ -244,7 +253,7 @@ def polygon_pair(
     shared by, and the kept plane (below). δ ≤ 0: no contact, n is a separating axis (next
     step's trial). ``enorm`` (G, V, 2) holds
     the body-frame unit outward normal of edge (k, k+1), ``corner`` see :func:`_crest`,
-    ``work`` (14, 8) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
+    ``work`` (14 + V, 8) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
     and maximum); ``wide``: three candidate edges per grain instead of two (needed against
     a sharp corner).
 
@@ -611,7 +620,7 @@ def advance(
     wnorm, woff, wctrl, wtarget,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt,
     wft, wka, wact, wdel, wfn, wpt,
-    rebuild, tr_kin, tr_rot, tr_el, tr_wf, tr_wo,
+    rebuild, tr_kin, tr_rot, tr_el, tr_wf, tr_wo, tr_unb,
 ):  # fmt: skip
     """Run ``n_steps`` symplectic-Euler steps (v += F/m dt, x += v dt; same for ω, θ).
 
@@ -619,10 +628,13 @@ def advance(
     ``rebuild`` on entry); grain–grain and grain–wall contacts and forces; the servo of the
     force-controlled walls; integration. Traces per step: translational and rotational
     kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy ``tr_el`` (J), wall forces
-    ``tr_wf`` (N) and offsets ``tr_wo`` (m). ``facet`` (G,) is f = (L/ρ)²/6 of each outline
-    (module docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ; ``sharp``
-    (G,) flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair);
-    ``pwin``, ``pgap`` are the kept planes of :func:`polygon_pair`.
+    ``tr_wf`` (N) and offsets ``tr_wo`` (m), and the unbalanced-force ratio ``tr_unb``: the
+    mean magnitude of the net force on a grain over the mean magnitude of a contact force
+    (grain–grain and grain–wall, normal and tangential; inf with no contact). ``facet`` (G,)
+    is f = (L/ρ)²/6 of each outline (module docstring); the overlaps ``pdel``, ``wdel`` (m)
+    of the last step set τ; ``sharp`` (G,) flags outlines with a corner sharper than
+    :data:`SHARP_TURN` (see polygon_pair); ``pwin``, ``pgap`` are the kept planes of
+    :func:`polygon_pair`.
 
     Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
     pfn, ppt);
@@ -634,7 +646,7 @@ def advance(
     torque = np.zeros(g)
     cos_a, sin_a = np.ones(g), np.zeros(g)
     rotate = np.any(tag != DISK)  # disk pairs never need the body frame
-    work = np.empty((14, 8))
+    work = np.empty((14 + shape.shape[1], 8))
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
     s_cnt = np.zeros(nw, np.int64)
     wf = np.zeros(nw)
@@ -655,7 +667,7 @@ def advance(
                 cos_a[a], sin_a[a] = math.cos(ang[a]), math.sin(ang[a])
             force[a, 0], force[a, 1] = mass[a] * prm[GX], mass[a] * prm[GY]
             torque[a] = 0.0
-        elastic = 0.0
+        elastic, contact_force, contact_count = 0.0, 0.0, 0
         # ---------------------------------------------------------------- grain–grain
         for p in range(pi.shape[0]):
             i, j = pi[p], pj[p]
@@ -707,6 +719,8 @@ def advance(
             )  # fmt: skip
             fn *= scale
             elastic += en
+            contact_force += math.sqrt(fn * fn + ft * ft)
+            contact_count += 1
             fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
             force[j, 0] += fx
             force[j, 1] += fy
@@ -764,6 +778,8 @@ def advance(
                     vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
                 )  # fmt: skip
                 elastic += en
+                contact_force += math.sqrt(fn * fn + ft * ft)
+                contact_count += 1
                 fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
                 force[a, 0] -= fx
                 force[a, 1] -= fy
@@ -784,8 +800,9 @@ def advance(
             if wctrl[w]:
                 woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], prm[SERVO])
             tr_wo[step, w] = woff[w]
-        kinetic, rotation = 0.0, 0.0
+        kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
+            net_force += math.sqrt(force[a, 0] * force[a, 0] + force[a, 1] * force[a, 1])
             vel[a, 0] += force[a, 0] / mass[a] * dt
             vel[a, 1] += force[a, 1] / mass[a] * dt
             spin[a] += torque[a] / inertia[a] * dt
@@ -802,6 +819,9 @@ def advance(
             if ddx * ddx + ddy * ddy > half_skin2:
                 rebuild = True
         tr_kin[step], tr_rot[step], tr_el[step] = kinetic, rotation, elastic
+        tr_unb[step] = (
+            net_force * contact_count / (g * contact_force) if contact_force > 0.0 else np.inf
+        )
     return OK, n_steps, -1, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt
 
 
@@ -809,7 +829,7 @@ def advance(
 def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
     """(i, j, δ) of every overlapping grain pair and grain–wall pair (j = −1 − wall)."""
     g = pos.shape[0]
-    work = np.empty((14, 8))
+    work = np.empty((14 + shape.shape[1], 8))
     e = np.zeros(0, np.int64)
     built = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)), e, e, e,
                         np.zeros(0), e, np.zeros(0))  # fmt: skip

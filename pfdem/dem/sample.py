@@ -19,6 +19,12 @@ first, the box growing by 5 % whenever a grain finds no place in 5000 draws; a f
 frictionless loading to equilibrium under F_top; then (``discretise``) each disk becomes an
 ``n_vertices``-gon inscribed in it with a random phase and each square replaces its disk with a
 random orientation, and a second frictionless loading. Every draw comes from ``rng``.
+
+The top wall moves at most ``dem.loading_servo_step``·R̄ per step while loading. That limit
+binds only while the wall pushes through the loose packing (80 % of the steps of a 300-disk
+build at 1e-4), so it sets the cost of a build, which grows with the box height, but not the
+packing: four seeds of 300 disks at 1e-4 and at 1e-3 gave k0 0.88 ± 0.08 and 0.92 ± 0.08,
+compacity 0.854 and 0.856, coordination 4.15 and 4.17, in 233 000 and 27 000 steps.
 """
 
 from __future__ import annotations
@@ -47,6 +53,11 @@ class Sample:
     square: np.ndarray  # (G,) bool   grains generated as squares (side = size)
     size: np.ndarray  # (G,) m        drawn radius (disks) or side (squares)
     stages: tuple[Stage, ...]  # first loading, then (if discretised) the second
+
+    @property
+    def converged(self) -> bool:
+        """Every loading reached equilibrium."""
+        return all(s.converged for s in self.stages)
 
 
 def class_counts(n: int, fractions: np.ndarray) -> np.ndarray:
@@ -154,7 +165,9 @@ def generate(
     centres, height = _place(radius, width, loose_height, rng)
     top_force = line_force_factor * material.young_modulus * float((pu * ru).sum()) * width
     walls = oedometer(0.0, width, 0.0, height, top_force)
-    loading = dataclasses.replace(dem, friction_grain_grain=0.0, friction_grain_wall=0.0)
+    loading = dataclasses.replace(
+        dem, friction_grain_grain=0.0, friction_grain_wall=0.0, servo_step=dem.loading_servo_step
+    )
     first = relax(
         disks(centres, radius, sigma, kind), walls, Contacts.empty(), material, loading,
         loading_steps,

@@ -76,7 +76,15 @@ VARIABLES: dict[str, Var] = {
     ),
     "dem_steps": _series("1", "DEM steps of the relaxation stage", "i8"),
     "converged": _series(
-        "1", "1 if the DEM stage reached equilibrium, 0 if it hit the step cap", "i1"
+        "1",
+        "1 if the DEM relaxation reached equilibrium, 0 if it hit the step cap (at iteration "
+        "0: every loading of the sample build and its relaxation)",
+        "i1",
+    ),
+    "unbalanced_force": _series(
+        "1",
+        "largest mean net force on a grain / mean contact force over the last equilibrium "
+        "window of the relaxation (the residual of its force balance)",
     ),
     "dt_dem": _series("s", "DEM time step"),
     "dt_ratio": _series("1", "DEM time step / critical time step"),

@@ -1,0 +1,102 @@
+"""Cost and convergence against sample size: disk_dissolution and oedometer_acid (15 % squares).
+
+For each case and grain count, one subprocess builds the default sample (seed 0) and runs a
+few iterations, and reports the build time, DEM steps per relaxation, DEM / phase-field /
+coupling seconds per iteration, peak memory and the fraction of converged relaxations (the
+build's included); then the fitted exponent of each cost in N. One JSON object per line.
+
+    python benchmarks/scale.py                       # 300, 1000, 3000, 10000 grains
+    python benchmarks/scale.py --grains 300 1000 --iterations 3 --cases disk_dissolution
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import resource
+import subprocess
+import sys
+import time
+import warnings
+
+import numpy as np
+
+CASES = ("disk_dissolution", "oedometer_acid")
+
+
+def emit(name: str, value: float, unit: str) -> None:
+    print(json.dumps({"name": name, "value": value, "unit": unit}), flush=True)
+
+
+def measure(case_name: str, grains: int, iterations: int) -> dict:
+    """Build and iterate one run in this process; the figures of one size."""
+    from pfdem import cases, cli
+
+    config = cli.resolve(case_name, None, [f"case_params.grains={grains}"])
+    case = cases.get(case_name)
+    warnings.simplefilter("ignore", RuntimeWarning)
+    t0 = time.perf_counter()
+    state = case.build(config)
+    build = time.perf_counter() - t0
+    records = [case.record(state)]
+    for _ in range(iterations):
+        state = case.step(state, config)
+        records.append(case.record(state))
+    steps = [r["dem_steps"] for r in records[1:]]
+    converged = [r["converged"] for r in records]
+    out = {
+        "build": build,
+        "steps": float(np.mean(steps)),
+        "dem": float(np.mean([r["wall_time_dem"] for r in records[1:]])),
+        "pf": float(np.mean([r.get("wall_time_pf", 0.0) for r in records[1:]])),
+        "coupling": float(np.mean([r.get("wall_time_coupling", 0.0) for r in records[1:]])),
+        "converged": float(np.mean(converged)),
+        "unbalanced": float(max(r["unbalanced_force"] for r in records)),
+        "k0": [round(float(r["k0"]), 4) for r in records],
+        "memory": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+    }
+    return out
+
+
+UNITS = {"build": "s", "steps": "steps", "dem": "s", "pf": "s", "coupling": "s",
+         "converged": "1", "unbalanced": "1", "memory": "MiB"}  # fmt: skip
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--grains", type=int, nargs="+", default=[300, 1000, 3000, 10000])
+    ap.add_argument("--iterations", type=int, default=2)
+    ap.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
+    ap.add_argument("--one", nargs=2, metavar=("CASE", "GRAINS"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.one:
+        print(json.dumps(measure(args.one[0], int(args.one[1]), args.iterations)))
+        return
+    for case_name in args.cases:
+        sizes, costs = [], {k: [] for k in ("dem", "pf", "coupling", "build")}
+        for n in args.grains:
+            done = subprocess.run(
+                [sys.executable, __file__, "--one", case_name, str(n),
+                 "--iterations", str(args.iterations)],
+                capture_output=True, text=True, check=False,
+            )  # fmt: skip
+            if done.returncode != 0:
+                emit(f"{case_name}/{n}/error", float(done.returncode), done.stderr[-300:])
+                continue
+            fig = json.loads(done.stdout.strip().splitlines()[-1])
+            for key, unit in UNITS.items():
+                emit(f"{case_name}/{n}/{key}", fig[key], unit)
+            emit(f"{case_name}/{n}/k0", fig["k0"], "1 per record")
+            sizes.append(n)
+            for key in costs:
+                costs[key].append(fig[key])
+        if len(sizes) >= 2:
+            for key, values in costs.items():
+                v = np.asarray(values)
+                if np.all(v > 0):
+                    slope = np.polyfit(np.log(sizes), np.log(v), 1)[0]
+                    emit(f"{case_name}/exponent/{key}", round(float(slope), 2), "1 (cost ∝ N^x)")
+
+
+if __name__ == "__main__":
+    main()
