@@ -72,6 +72,9 @@ def main() -> None:
     if args.one:
         print(json.dumps(measure(args.one[0], int(args.one[1]), args.iterations)))
         return
+    # a tiny run first fills the compiled-code cache, so no size pays for compiling
+    subprocess.run([sys.executable, __file__, "--one", args.cases[0], "12", "--iterations", "1"],
+                   capture_output=True, check=False)  # fmt: skip
     for case_name in args.cases:
         sizes, costs = [], {k: [] for k in ("dem", "pf", "coupling", "build")}
         for n in args.grains:

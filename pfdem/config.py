@@ -141,10 +141,10 @@ class DEMParams:
         ge=0.0,
     )
     overlap_smoothing: float = param(
-        0.05,
+        0.25,
         "1",
         "smoothing length of polygon contacts / their overlap for a square, scaled by "
-        "(L/ρ)²/6 for other outlines (longest side L, radius of gyration ρ), where larger than "
+        "(L/ρ)²/6 for other outlines (longest face L, radius of gyration ρ), where larger than "
         "the above: keeps a face pressed flat from rocking at the integrator's stability limit",
         ge=0.0,
     )

@@ -50,7 +50,12 @@ gyration: 1 for a square, 0.002 for an 80-gon). The second part keeps a face pre
 stable: where the force moves from one end of a side to the other, the tilt meets a torque
 stiffness of about F·L²/τ, so ω_rock/ω_n ≈ √(4f·δ/τ); with τ a fixed fraction of R* a square
 lying on a wall rocked at the stability limit of the integrator (period ≈ 3 steps) and
-never settled.
+never settled. Two squares face to face rock against each other with half the inertia,
+√2 faster: at overlap_smoothing 0.05 (ω_rock/ω_n ≈ 12.6 for the pair) squares pressed face
+to face in the oedometer (ω_n·dt ≈ 0.2) rocked at a period of two steps for ever and held
+the unbalanced force of a 300-grain sample at 1.5e-2; the default 0.25 (≈ 5.7) leaves a
+margin of 1.6 to the limit ω·dt = 2 and the sample relaxes to 7e-6. L is the longest face
+(:func:`pfdem.dem.engine._longest_face`), also on the contour of a dissolved square.
 """
 
 from __future__ import annotations
