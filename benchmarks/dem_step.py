@@ -1,8 +1,11 @@
-"""DEM speed: grain-steps per second of a packed 300-grain oedometer sample, one core.
+"""DEM speed: grain-steps per second of a packed oedometer sample (300 grains by default).
 
-Prints one JSON object per line: {"name", "value", "unit"}. The packed sample is generated
-once per run of this script (in memory) and reused for both grain types; ``--case`` adds the
-wall time of one full disk_dissolution run (300 grains, 15 %, 0.5 % steps to 60 %).
+The threads are numba's (``NUMBA_NUM_THREADS``, default all cores; samples under
+``pfdem.dem.engine.PARALLEL_GRAINS`` run on one); the states are the same bit for bit for any
+number. Prints one JSON object per line: {"name", "value", "unit"}. The packed sample is
+generated once per run of this script (in memory) and reused for both grain types;
+``--case`` adds the wall time of one full disk_dissolution run (300 grains, 15 %, 0.5 %
+steps to 60 %).
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import json
 import math
 import time
 
+import numba
 import numpy as np
 
 from pfdem import dem
@@ -40,22 +44,27 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=20000, help="timed steps per grain type")
     parser.add_argument("--case", action="store_true", help="also time disk_dissolution")
+    parser.add_argument("--grains", type=int, default=300, help="grains of the sample")
     args = parser.parse_args()
+    n = args.grains
+    _emit("dem_threads", numba.get_num_threads(), "threads")
     material, params = MaterialParams(), DEMParams()
     t0 = time.perf_counter()
     dem.run(*_tiny(), material, params, 2)
     _emit("dem_compile_time", time.perf_counter() - t0, "s")
     t0 = time.perf_counter()
-    packed = sample.generate(material, params, np.random.default_rng(0), discretise=False)
-    _emit("dem_sample_generation_300_disks", time.perf_counter() - t0, "s")
+    packed = sample.generate(
+        material, params, np.random.default_rng(0), n_grains=n, discretise=False
+    )
+    _emit(f"dem_sample_generation_{n}_disks", time.perf_counter() - t0, "s")
     first = packed.stages[0]
-    _emit("dem_disks_300", _rate(first, material, params, args.steps), "grain-steps/s")
+    _emit(f"dem_disks_{n}", _rate(first, material, params, args.steps), "grain-steps/s")
     g = first.grains
     phase = np.random.default_rng(1).uniform(0.0, 2 * np.pi / 80, g.count)
     outline = polygon.disk(g.radius, 80, phase) + g.position[:, None, :]
     poly = dem.polygons(outline, g.density, g.kind)
     settled = dem.run(poly, first.walls, Contacts.empty(), material, params, 2000)
-    _emit("dem_80gons_300", _rate(settled, material, params, args.steps), "grain-steps/s")
+    _emit(f"dem_80gons_{n}", _rate(settled, material, params, args.steps), "grain-steps/s")
     if args.case:
         from pfdem.cases import disk_dissolution
         from pfdem.config import Config, RunParams

@@ -15,6 +15,7 @@ import sys
 import time
 from pathlib import Path
 
+import numba
 import numpy as np
 import yaml
 from tqdm import tqdm
@@ -224,6 +225,23 @@ def cmd_info(args) -> int:
     return 0
 
 
+THREADS_HELP = (
+    "threads of the DEM (default NUMBA_NUM_THREADS or all cores); the results are the same "
+    "for any number"
+)
+
+
+def _set_threads(count: int | None) -> None:
+    if count is None:
+        return
+    available = numba.config.NUMBA_NUM_THREADS
+    if not 1 <= count <= available:
+        raise cfg.ConfigError(
+            f"--threads {count}: choose 1 to {available} (NUMBA_NUM_THREADS or the cores)"
+        )
+    numba.set_num_threads(count)
+
+
 def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(
         prog="pfdem",
@@ -242,6 +260,7 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", required=True, help="run file to write (netCDF4)")
     run.add_argument("--force", action="store_true", help="overwrite an existing run file")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--threads", type=int, help=THREADS_HELP)
     run.set_defaults(func=cmd_run)
 
     resume = sub.add_parser(
@@ -251,6 +270,7 @@ def parser() -> argparse.ArgumentParser:
     )
     resume.add_argument("run", help="run file written by 'pfdem run'")
     resume.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    resume.add_argument("--threads", type=int, help=THREADS_HELP)
     resume.set_defaults(func=cmd_resume)
 
     defaults = sub.add_parser(
@@ -281,6 +301,7 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(message)s")
     logging.getLogger("skfem").setLevel(logging.WARNING)
     try:
+        _set_threads(getattr(args, "threads", None))
         return args.func(args)
     except (cfg.ConfigError, FileNotFoundError, ValueError, OSError) as err:
         if args.debug:

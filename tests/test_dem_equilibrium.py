@@ -7,6 +7,7 @@ import dataclasses
 import math
 import warnings
 
+import numba
 import numpy as np
 import pytest
 
@@ -123,3 +124,25 @@ def test_square_with_a_bulged_face_pressed_on_a_wall_comes_to_rest():
     tail = s.trace.tail(5000)
     assert (tail.rotational / tail.elastic).max() < 1e-12
     assert tail.wall_force[-1, 2] == pytest.approx(g.mass[0] * g_acc, rel=1e-6)
+
+
+def test_one_and_two_threads_give_the_same_state_bit_for_bit(monkeypatch):
+    """Squares and 80-gons under load, 600 steps run in parallel (the grain threshold set to
+    zero) on one and on two threads: every position, angle, velocity, spin, contact force
+    and traced energy is the same to the last bit (forces are summed in pair order)."""
+    monkeypatch.setattr(engine, "PARALLEL_GRAINS", 0)
+    made = sample.generate(MAT, DEMParams(), np.random.default_rng(2), n_grains=40,
+                           dissolvable_shape="square", n_vertices=40)  # fmt: skip
+    states = []
+    before = numba.get_num_threads()
+    for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+        numba.set_num_threads(threads)
+        try:
+            s = dem.run(made.grains, made.walls, made.contacts, MAT, DEMParams(), 600)
+        finally:
+            numba.set_num_threads(before)
+        states.append(b"".join(np.ascontiguousarray(a).tobytes() for a in (
+            s.grains.position, s.grains.angle, s.grains.velocity, s.grains.spin,
+            s.walls.offset, s.contacts.fn, s.contacts.tangential, s.trace.elastic,
+            s.trace.unbalanced)))  # fmt: skip
+    assert states[0] == states[1]

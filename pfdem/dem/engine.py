@@ -34,6 +34,7 @@ import math
 import warnings
 from dataclasses import dataclass, fields, replace
 
+import numba
 import numpy as np
 
 from pfdem.config import DEMParams, MaterialParams
@@ -140,6 +141,11 @@ def _corners(shape: np.ndarray) -> np.ndarray:
     return np.stack([prev % v, nxt % v], axis=-1).astype(np.int64)
 
 
+# below this many grains the DEM runs on one thread: waking a second costs more than it saves
+# (300 grains: 7.2e6 disk grain-steps/s on one thread, 6.0e6 on two; 3 000 80-gons: 1.7e6
+# and 2.8e6); the result is the same bit for bit either way
+PARALLEL_GRAINS = 1000
+
 FLAT_TURN = 0.02  # rad: a run of vertices turning by less than this in all is one face
 
 
@@ -232,6 +238,14 @@ class _Work:
         self.steps = 0
 
     def advance(self, n: int) -> Trace:
+        threads = numba.get_num_threads()
+        numba.set_num_threads(threads if self.grains.count >= PARALLEL_GRAINS else 1)
+        try:
+            return self._advance(n)
+        finally:
+            numba.set_num_threads(threads)
+
+    def _advance(self, n: int) -> Trace:
         w = self.woff.shape[0]
         tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)),
                    np.zeros(n))  # fmt: skip

@@ -63,7 +63,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 DISK = 0  # must equal pfdem.state.DISK
 
@@ -617,6 +617,189 @@ def _servo(deltas, ks, count, target, limit):
     return min(max(dz, -limit), limit)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _pair(
+    p, prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, work,
+    pos, vel, spin, cos_a, sin_a,
+    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
+):  # fmt: skip
+    """Contact and force of grain pair p: updates its state (``pact`` … ``ppt``) and writes
+    what it adds to the grains to ``out[p]``: force on j (x, y), torque on j and on i (before
+    the rocking damping), the rocking torque, elastic energy, |contact force| (N, N·m, J).
+    Touches nothing of other pairs or of the grains, so pairs can run in parallel."""
+    dt = prm[DT]
+    i, j = pi[p], pj[p]
+    dx, dy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
+    dist2 = dx * dx + dy * dy
+    rb = rbound[i] + rbound[j]
+    if dist2 >= rb * rb or dist2 == 0.0:
+        pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
+        return
+    rstar = radius[i] * radius[j] / (radius[i] + radius[j])
+    scale, spread = 1.0, 0.0
+    if tag[i] == DISK and tag[j] == DISK:
+        dist = math.sqrt(dist2)
+        delta = radius[i] + radius[j] - dist
+        nx, ny = dx / dist, dy / dist
+        px = pos[i, 0] + (radius[i] - 0.5 * delta) * nx
+        py = pos[i, 1] + (radius[i] - 0.5 * delta) * ny
+    else:
+        tx, ty = pn[p, 0], pn[p, 1]
+        if tx == 0.0 and ty == 0.0:
+            dist = math.sqrt(dist2)
+            tx, ty = dx / dist, dy / dist
+        if pwin[p] >= 0:  # no overlap moved by more than |Δd| + 2(|Δθ_i| + |Δθ_j|)·rb
+            move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
+            move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
+            pgap[p] -= 2.0 * move * dt
+        delta, nx, ny, px, py, pka[p], pkb[p], scale, spread, pwin[p], pgap[p] = (
+            polygon_pair(
+                shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i],
+                sin_a[i], pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p],
+                pkb[p], pwin[p], pgap[p],
+                max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
+                sharp[i] or sharp[j],
+            )
+        )  # fmt: skip
+    if delta <= 0.0:
+        pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
+        pn[p, 0], pn[p, 1] = nx, ny
+        return
+    fs_t = pft[p] * (pn[p, 0] * nx + pn[p, 1] * ny) if pact[p] else 0.0
+    rix, riy = px - pos[i, 0], py - pos[i, 1]
+    rjx, rjy = px - pos[j, 0], py - pos[j, 1]
+    vx = vel[j, 0] - spin[j] * rjy - vel[i, 0] + spin[i] * riy
+    vy = vel[j, 1] + spin[j] * rjx - vel[i, 1] - spin[i] * rix
+    mstar = mass[i] * mass[j] / (mass[i] + mass[j])
+    fn, ft, fs_t, en = contact_law(
+        delta, rstar, mstar, prm[Y_GG], prm[G_GG], prm[MU_GG], prm[DAMP],
+        vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
+    )  # fmt: skip
+    fn *= scale
+    fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
+    rock = 0.0
+    if spread > 0.0:  # the rocking of the points the force is shared by
+        rock = _rocking(delta, rstar, mstar, prm[Y_GG], prm[DAMP], spread)
+        rock *= spin[j] - spin[i]
+    out[p, 0], out[p, 1] = fx, fy
+    out[p, 2], out[p, 3] = rjx * fy - rjy * fx, rix * fy - riy * fx
+    out[p, 4], out[p, 5], out[p, 6] = rock, en, math.sqrt(fn * fn + ft * ft)
+    pact[p], pft[p], pdel[p], pfn[p] = 1, fs_t, delta, fn
+    pn[p, 0], pn[p, 1], ppt[p, 0], ppt[p, 1] = nx, ny, px, py
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _walls_of(
+    a, prm, shape, corner, facet, tag, radius, rbound, mass, work, pos, vel, spin, cos_a,
+    sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
+):  # fmt: skip
+    """Contacts of grain a with every wall: updates their state and the grain's force and
+    torque, and writes elastic energy and |contact force| (J, N) to ``wout[a, w]``."""
+    dt = prm[DT]
+    for w in range(woff.shape[0]):
+        ux, uy = wnorm[w, 0], wnorm[w, 1]
+        gap = pos[a, 0] * ux + pos[a, 1] * uy - woff[w]
+        if gap >= rbound[a]:
+            wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
+            continue
+        spread = 0.0
+        if tag[a] == DISK:
+            delta = radius[a] - gap
+            px = pos[a, 0] - (radius[a] - 0.5 * delta) * ux
+            py = pos[a, 1] - (radius[a] - 0.5 * delta) * uy
+        else:
+            c, s = cos_a[a], sin_a[a]
+            dx, dy = -(c * ux + s * uy), s * ux - c * uy
+            k = _support(shape, a, dx, dy, wka[a, w])
+            wka[a, w] = k
+            bx, by = shape[a, k, 0], shape[a, k, 1]
+            h = bx * dx + by * dy
+            tau = max(prm[SMOOTH] * radius[a], prm[SMOOTH_D] * facet[a] * wdel[a, w])
+            if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
+                h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
+            delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
+            # at the (blended) deepest vertex, the gradient of U, moved halfway to
+            # the wall (same torque: the force is normal to it)
+            px = pos[a, 0] + c * bx - s * by + 0.5 * delta * ux
+            py = pos[a, 1] + s * bx + c * by + 0.5 * delta * uy
+        if delta <= 0.0:
+            wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
+            continue
+        nx, ny = -ux, -uy
+        rx, ry = px - pos[a, 0], py - pos[a, 1]
+        vx, vy = -(vel[a, 0] - spin[a] * ry), -(vel[a, 1] + spin[a] * rx)
+        fs_t = wft[a, w] if wact[a, w] else 0.0
+        fn, ft, fs_t, en = contact_law(
+            delta, radius[a], mass[a], prm[Y_GW], prm[G_GW], prm[MU_GW], prm[DAMP],
+            vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
+        )  # fmt: skip
+        wout[a, w, 0], wout[a, w, 1] = en, math.sqrt(fn * fn + ft * ft)
+        fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
+        force[a, 0] -= fx
+        force[a, 1] -= fy
+        torque[a] -= rx * fy - ry * fx
+        if spread > 0.0:
+            rock = _rocking(delta, radius[a], mass[a], prm[Y_GW], prm[DAMP], spread)
+            torque[a] -= rock * spin[a]
+        wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 1, fs_t, delta, fn
+        wpt[a, w, 0], wpt[a, w, 1] = px, py
+
+
+CHUNKS = 64  # pairs and grains are split in this many chunks for the threads (any count works)
+
+# the stages that run in parallel: small functions, so that numba's parallel passes see only
+# the loop over chunks (over the whole of advance they took tens of minutes to compile)
+_parallel = njit(cache=True, error_model="numpy", parallel=True)
+
+
+@_parallel
+def _pairs(
+    prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
+    pos, vel, spin, cos_a, sin_a,
+    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
+):  # fmt: skip
+    """:func:`_pair` for every pair, in parallel over chunks (scratch ``works[chunk]``)."""
+    npair = pi.shape[0]
+    for c in prange(CHUNKS):
+        for p in range(c * npair // CHUNKS, (c + 1) * npair // CHUNKS):
+            _pair(p, prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass,
+                  works[c], pos, vel, spin, cos_a, sin_a,
+                  pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
+
+
+@_parallel
+def _walls(
+    prm, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin, cos_a, sin_a,
+    wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
+):  # fmt: skip
+    """:func:`_walls_of` for every grain, in parallel over chunks of grains."""
+    g = pos.shape[0]
+    for c in prange(CHUNKS):
+        for a in range(c * g // CHUNKS, (c + 1) * g // CHUNKS):
+            _walls_of(a, prm, shape, corner, facet, tag, radius, rbound, mass, works[c],
+                      pos, vel, spin, cos_a, sin_a, wnorm, woff, force, torque,
+                      wft, wka, wact, wdel, wfn, wpt, wout)  # fmt: skip
+
+
+@_parallel
+def _integrate(dt, half_skin2, mass, inertia, force, torque, pos, ang, vel, spin, pos_built,
+               grain):  # fmt: skip
+    """Symplectic Euler for every grain; per grain into ``grain`` (G, 4): kinetic and
+    rotational energy (J), |net force| (N), 1 if it moved beyond skin/2 since the build."""
+    for a in prange(pos.shape[0]):
+        grain[a, 2] = math.sqrt(force[a, 0] * force[a, 0] + force[a, 1] * force[a, 1])
+        vel[a, 0] += force[a, 0] / mass[a] * dt
+        vel[a, 1] += force[a, 1] / mass[a] * dt
+        spin[a] += torque[a] / inertia[a] * dt
+        pos[a, 0] += vel[a, 0] * dt
+        pos[a, 1] += vel[a, 1] * dt
+        ang[a] += spin[a] * dt
+        grain[a, 0] = 0.5 * mass[a] * (vel[a, 0] * vel[a, 0] + vel[a, 1] * vel[a, 1])
+        grain[a, 1] = 0.5 * inertia[a] * spin[a] * spin[a]
+        ddx, ddy = pos[a, 0] - pos_built[a, 0], pos[a, 1] - pos_built[a, 1]
+        grain[a, 3] = 1.0 if ddx * ddx + ddy * ddy > half_skin2 else 0.0
+
+
 @_compiled
 def advance(
     n_steps, prm,
@@ -630,16 +813,19 @@ def advance(
     """Run ``n_steps`` symplectic-Euler steps (v += F/m dt, x += v dt; same for ω, θ).
 
     Per step: Verlet rebuild if any grain moved more than skin/2 since the last build (or
-    ``rebuild`` on entry); grain–grain and grain–wall contacts and forces; the servo of the
-    force-controlled walls; integration. Traces per step: translational and rotational
-    kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy ``tr_el`` (J), wall forces
-    ``tr_wf`` (N) and offsets ``tr_wo`` (m), and the unbalanced-force ratio ``tr_unb``: the
-    mean magnitude of the net force on a grain over the mean magnitude of a contact force
-    (grain–grain and grain–wall, normal and tangential; inf with no contact). ``facet`` (G,)
-    is f = (L/ρ)²/6 of each outline (module docstring); the overlaps ``pdel``, ``wdel`` (m)
-    of the last step set τ; ``sharp`` (G,) flags outlines with a corner sharper than
-    :data:`SHARP_TURN` (see polygon_pair); ``pwin``, ``pgap`` are the kept planes of
-    :func:`polygon_pair`.
+    ``rebuild`` on entry); grain–grain contacts (:func:`_pair`, in parallel over pairs) and
+    their forces summed onto the grains in pair order; grain–wall contacts
+    (:func:`_walls_of`, in parallel over grains); the servo of the force-controlled walls;
+    integration (in parallel over grains). Every sum is taken in a fixed order, so the
+    result is the same bit for bit whatever the number of threads. Traces per step:
+    translational and rotational kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy
+    ``tr_el`` (J), wall forces ``tr_wf`` (N) and offsets ``tr_wo`` (m), and the
+    unbalanced-force ratio ``tr_unb``: the mean magnitude of the net force on a grain over
+    the mean magnitude of a contact force (grain–grain and grain–wall, normal and
+    tangential; inf with no contact). ``facet`` (G,) is f = (L/ρ)²/6 of each outline (module
+    docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ; ``sharp`` (G,)
+    flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair);
+    ``pwin``, ``pgap`` are the kept planes of :func:`polygon_pair`.
 
     Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
     pfn, ppt);
@@ -651,7 +837,10 @@ def advance(
     torque = np.zeros(g)
     cos_a, sin_a = np.ones(g), np.zeros(g)
     rotate = np.any(tag != DISK)  # disk pairs never need the body frame
-    work = np.empty((14 + shape.shape[1], 8))
+    works = np.empty((CHUNKS, 14 + shape.shape[1], 8))
+    out = np.zeros((pi.shape[0], 7))
+    wout = np.zeros((g, nw, 2))
+    grain = np.zeros((g, 4))  # kinetic, rotational energy, |net force|, moved beyond skin/2
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
     s_cnt = np.zeros(nw, np.int64)
     wf = np.zeros(nw)
@@ -664,6 +853,7 @@ def advance(
             )
             npair = pi.shape[0]
             pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
+            out = np.zeros((npair, 7))
             pos_built[:, :] = pos
             builds += 1
             rebuild = False
@@ -672,131 +862,44 @@ def advance(
                 cos_a[a], sin_a[a] = math.cos(ang[a]), math.sin(ang[a])
             force[a, 0], force[a, 1] = mass[a] * prm[GX], mass[a] * prm[GY]
             torque[a] = 0.0
-        elastic, contact_force, contact_count = 0.0, 0.0, 0
         # ---------------------------------------------------------------- grain–grain
-        for p in range(pi.shape[0]):
+        npair = pi.shape[0]
+        _pairs(prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
+               pos, vel, spin, cos_a, sin_a,
+               pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
+        elastic, contact_force, contact_count = 0.0, 0.0, 0
+        for p in range(npair):
+            if pact[p] == 0:
+                continue
             i, j = pi[p], pj[p]
-            dx, dy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
-            dist2 = dx * dx + dy * dy
-            rb = rbound[i] + rbound[j]
-            if dist2 >= rb * rb or dist2 == 0.0:
-                pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
-                continue
-            rstar = radius[i] * radius[j] / (radius[i] + radius[j])
-            scale, spread = 1.0, 0.0
-            if tag[i] == DISK and tag[j] == DISK:
-                dist = math.sqrt(dist2)
-                delta = radius[i] + radius[j] - dist
-                nx, ny = dx / dist, dy / dist
-                px = pos[i, 0] + (radius[i] - 0.5 * delta) * nx
-                py = pos[i, 1] + (radius[i] - 0.5 * delta) * ny
-            else:
-                tx, ty = pn[p, 0], pn[p, 1]
-                if tx == 0.0 and ty == 0.0:
-                    dist = math.sqrt(dist2)
-                    tx, ty = dx / dist, dy / dist
-                if pwin[p] >= 0:  # no overlap moved by more than |Δd| + 2(|Δθ_i| + |Δθ_j|)·rb
-                    move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
-                    move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
-                    pgap[p] -= 2.0 * move * dt
-                delta, nx, ny, px, py, pka[p], pkb[p], scale, spread, pwin[p], pgap[p] = (
-                    polygon_pair(
-                        shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i],
-                        sin_a[i], pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p],
-                        pkb[p], pwin[p], pgap[p],
-                        max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
-                        sharp[i] or sharp[j],
-                    )
-                )  # fmt: skip
-            if delta <= 0.0:
-                pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
-                pn[p, 0], pn[p, 1] = nx, ny
-                continue
-            fs_t = pft[p] * (pn[p, 0] * nx + pn[p, 1] * ny) if pact[p] else 0.0
-            rix, riy = px - pos[i, 0], py - pos[i, 1]
-            rjx, rjy = px - pos[j, 0], py - pos[j, 1]
-            vx = vel[j, 0] - spin[j] * rjy - vel[i, 0] + spin[i] * riy
-            vy = vel[j, 1] + spin[j] * rjx - vel[i, 1] - spin[i] * rix
-            mstar = mass[i] * mass[j] / (mass[i] + mass[j])
-            fn, ft, fs_t, en = contact_law(
-                delta, rstar, mstar, prm[Y_GG], prm[G_GG], prm[MU_GG], prm[DAMP],
-                vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
-            )  # fmt: skip
-            fn *= scale
-            elastic += en
-            contact_force += math.sqrt(fn * fn + ft * ft)
+            force[j, 0] += out[p, 0]
+            force[j, 1] += out[p, 1]
+            force[i, 0] -= out[p, 0]
+            force[i, 1] -= out[p, 1]
+            torque[j] += out[p, 2]
+            torque[i] -= out[p, 3]
+            torque[j] -= out[p, 4]
+            torque[i] += out[p, 4]
+            elastic += out[p, 5]
+            contact_force += out[p, 6]
             contact_count += 1
-            fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
-            force[j, 0] += fx
-            force[j, 1] += fy
-            force[i, 0] -= fx
-            force[i, 1] -= fy
-            torque[j] += rjx * fy - rjy * fx
-            torque[i] -= rix * fy - riy * fx
-            if spread > 0.0:  # the rocking of the points the force is shared by
-                rock = _rocking(delta, rstar, mstar, prm[Y_GG], prm[DAMP], spread)
-                rock *= spin[j] - spin[i]
-                torque[j] -= rock
-                torque[i] += rock
-            pact[p], pft[p], pdel[p], pfn[p] = 1, fs_t, delta, fn
-            pn[p, 0], pn[p, 1], ppt[p, 0], ppt[p, 1] = nx, ny, px, py
         # ---------------------------------------------------------------- grain–wall
+        _walls(prm, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin,
+               cos_a, sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt,
+               wout)  # fmt: skip
         for w in range(nw):
             wf[w] = 0.0
             s_cnt[w] = 0
         for a in range(g):
             for w in range(nw):
-                ux, uy = wnorm[w, 0], wnorm[w, 1]
-                gap = pos[a, 0] * ux + pos[a, 1] * uy - woff[w]
-                if gap >= rbound[a]:
-                    wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
+                if wact[a, w] == 0:
                     continue
-                spread = 0.0
-                if tag[a] == DISK:
-                    delta = radius[a] - gap
-                    px = pos[a, 0] - (radius[a] - 0.5 * delta) * ux
-                    py = pos[a, 1] - (radius[a] - 0.5 * delta) * uy
-                else:
-                    c, s = cos_a[a], sin_a[a]
-                    dx, dy = -(c * ux + s * uy), s * ux - c * uy
-                    k = _support(shape, a, dx, dy, wka[a, w])
-                    wka[a, w] = k
-                    bx, by = shape[a, k, 0], shape[a, k, 1]
-                    h = bx * dx + by * dy
-                    tau = max(prm[SMOOTH] * radius[a], prm[SMOOTH_D] * facet[a] * wdel[a, w])
-                    if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
-                        h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
-                    delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
-                    # at the (blended) deepest vertex, the gradient of U, moved halfway to
-                    # the wall (same torque: the force is normal to it)
-                    px = pos[a, 0] + c * bx - s * by + 0.5 * delta * ux
-                    py = pos[a, 1] + s * bx + c * by + 0.5 * delta * uy
-                if delta <= 0.0:
-                    wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
-                    continue
-                nx, ny = -ux, -uy
-                rx, ry = px - pos[a, 0], py - pos[a, 1]
-                vx, vy = -(vel[a, 0] - spin[a] * ry), -(vel[a, 1] + spin[a] * rx)
-                fs_t = wft[a, w] if wact[a, w] else 0.0
-                fn, ft, fs_t, en = contact_law(
-                    delta, radius[a], mass[a], prm[Y_GW], prm[G_GW], prm[MU_GW], prm[DAMP],
-                    vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
-                )  # fmt: skip
-                elastic += en
-                contact_force += math.sqrt(fn * fn + ft * ft)
+                elastic += wout[a, w, 0]
+                contact_force += wout[a, w, 1]
                 contact_count += 1
-                fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
-                force[a, 0] -= fx
-                force[a, 1] -= fy
-                torque[a] -= rx * fy - ry * fx
-                if spread > 0.0:
-                    rock = _rocking(delta, radius[a], mass[a], prm[Y_GW], prm[DAMP], spread)
-                    torque[a] -= rock * spin[a]
-                wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 1, fs_t, delta, fn
-                wpt[a, w, 0], wpt[a, w, 1] = px, py
-                wf[w] += fn
+                wf[w] += wfn[a, w]
                 if wctrl[w]:
-                    s_del[w, s_cnt[w]] = delta
+                    s_del[w, s_cnt[w]] = wdel[a, w]
                     s_k[w, s_cnt[w]] = 4.0 / 3.0 * prm[Y_GW] * math.sqrt(radius[a])
                     s_cnt[w] += 1
         # ---------------------------------------------------------------- servo, integration
@@ -805,23 +908,18 @@ def advance(
             if wctrl[w]:
                 woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], prm[SERVO])
             tr_wo[step, w] = woff[w]
+        _integrate(dt, half_skin2, mass, inertia, force, torque, pos, ang, vel, spin,
+                   pos_built, grain)  # fmt: skip
         kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
-            net_force += math.sqrt(force[a, 0] * force[a, 0] + force[a, 1] * force[a, 1])
-            vel[a, 0] += force[a, 0] / mass[a] * dt
-            vel[a, 1] += force[a, 1] / mass[a] * dt
-            spin[a] += torque[a] / inertia[a] * dt
-            pos[a, 0] += vel[a, 0] * dt
-            pos[a, 1] += vel[a, 1] * dt
-            ang[a] += spin[a] * dt
             if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
                     and math.isfinite(ang[a])):  # fmt: skip
                 return (NOT_FINITE, step, a, builds,
                         pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
-            kinetic += 0.5 * mass[a] * (vel[a, 0] * vel[a, 0] + vel[a, 1] * vel[a, 1])
-            rotation += 0.5 * inertia[a] * spin[a] * spin[a]
-            ddx, ddy = pos[a, 0] - pos_built[a, 0], pos[a, 1] - pos_built[a, 1]
-            if ddx * ddx + ddy * ddy > half_skin2:
+            net_force += grain[a, 2]
+            kinetic += grain[a, 0]
+            rotation += grain[a, 1]
+            if grain[a, 3] > 0.0:
                 rebuild = True
         tr_kin[step], tr_rot[step], tr_el[step] = kinetic, rotation, elastic
         tr_unb[step] = (
