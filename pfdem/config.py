@@ -167,6 +167,12 @@ class DEMParams:
         "an initial overlap above this fraction of the smaller radius is an input error",
         gt=0.0,
     )
+    rotation: Literal["free", "blocked"] = param(
+        "free",
+        "-",
+        "free: grains turn under the contact torques; blocked: ω ≡ 0 and torques are ignored "
+        "(the original code's DEM-only REV and time-step studies; a proxy for angularity)",
+    )
     gravity: tuple[float, float] = param(
         (0.0, 0.0), "m/s^2", "body acceleration (x, y) acting on every grain"
     )

@@ -146,3 +146,19 @@ def test_one_and_two_threads_give_the_same_state_bit_for_bit(monkeypatch):
             s.walls.offset, s.contacts.fn, s.contacts.tangential, s.trace.elastic,
             s.trace.unbalanced)))  # fmt: skip
     assert states[0] == states[1]
+
+
+def test_blocked_rotation_keeps_every_angle_over_a_relaxation():
+    """dem.rotation 'blocked': a square sample relaxed with friction keeps every angle to the
+    last bit and every spin at zero (the torques are ignored), and still reaches equilibrium;
+    with 'free' the same relaxation turns the grains."""
+    made = sample.generate(MAT, DEMParams(), np.random.default_rng(4), n_grains=40,
+                           dissolvable_shape="square", n_vertices=40)  # fmt: skip
+    spun = dataclasses.replace(made.grains, spin=np.full(made.grains.count, 50.0))
+    args = (spun, made.walls, made.contacts, MAT)
+    blocked = dem.relax(*args, DEMParams(rotation="blocked"))
+    assert blocked.converged
+    assert np.array_equal(blocked.grains.angle, made.grains.angle)
+    assert not blocked.grains.spin.any() and not blocked.trace.rotational.any()
+    free = dem.relax(*args, DEMParams())
+    assert np.abs(free.grains.angle - made.grains.angle).max() > 1e-6

@@ -188,6 +188,7 @@ class _Work:
         prm[kernels.SKIN], prm[kernels.SERVO] = dem.skin * r_mean, dem.servo_step * r_mean
         prm[kernels.SMOOTH] = dem.contact_smoothing
         prm[kernels.SMOOTH_D] = dem.overlap_smoothing
+        prm[kernels.TURN] = 1.0 if dem.rotation == "free" else 0.0
         self.prm = prm
         self.shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(self.shape, -1, axis=1) - self.shape
@@ -206,7 +207,7 @@ class _Work:
         self.pos = np.array(grains.position, dtype=float)
         self.ang = np.array(grains.angle, dtype=float)
         self.vel = np.array(grains.velocity, dtype=float)
-        self.spin = np.array(grains.spin, dtype=float)
+        self.spin = np.array(grains.spin, dtype=float) * prm[kernels.TURN]
         self.pos_built = self.pos.copy()
         self.wnorm = np.ascontiguousarray(walls.normal, dtype=float)
         self.woff = np.array(walls.offset, dtype=float)

@@ -68,8 +68,9 @@ from numba import njit, prange
 DISK = 0  # must equal pfdem.state.DISK
 
 # slots of the parameter vector ``prm``
-DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D = range(14)
-N_PRM = 14
+(DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D,
+ TURN) = range(15)  # TURN: 1 if grains rotate, 0 if rotation is blocked
+N_PRM = 15
 
 # exterior angle (rad) above which a corner is sharp: the common-plane search then keeps
 # three candidate edges per grain (an 80-gon turns by 0.079 at each vertex, a square by π/2)
@@ -782,18 +783,21 @@ def _walls(
 
 
 @_parallel
-def _integrate(dt, half_skin2, mass, inertia, force, torque, pos, ang, vel, spin, pos_built,
-               grain):  # fmt: skip
-    """Symplectic Euler for every grain; per grain into ``grain`` (G, 4): kinetic and
-    rotational energy (J), |net force| (N), 1 if it moved beyond skin/2 since the build."""
+def _integrate(dt, half_skin2, turn, mass, inertia, force, torque, pos, ang, vel, spin,
+               pos_built, grain):  # fmt: skip
+    """Symplectic Euler for every grain (rotation only if ``turn``); per grain into ``grain``
+    (G, 4): kinetic and rotational energy (J), |net force| (N), 1 if it moved beyond skin/2
+    since the build."""
     for a in prange(pos.shape[0]):
         grain[a, 2] = math.sqrt(force[a, 0] * force[a, 0] + force[a, 1] * force[a, 1])
         vel[a, 0] += force[a, 0] / mass[a] * dt
         vel[a, 1] += force[a, 1] / mass[a] * dt
-        spin[a] += torque[a] / inertia[a] * dt
+        if turn:
+            spin[a] += torque[a] / inertia[a] * dt
         pos[a, 0] += vel[a, 0] * dt
         pos[a, 1] += vel[a, 1] * dt
-        ang[a] += spin[a] * dt
+        if turn:
+            ang[a] += spin[a] * dt
         grain[a, 0] = 0.5 * mass[a] * (vel[a, 0] * vel[a, 0] + vel[a, 1] * vel[a, 1])
         grain[a, 1] = 0.5 * inertia[a] * spin[a] * spin[a]
         ddx, ddy = pos[a, 0] - pos_built[a, 0], pos[a, 1] - pos_built[a, 1]
@@ -908,8 +912,8 @@ def advance(
             if wctrl[w]:
                 woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], prm[SERVO])
             tr_wo[step, w] = woff[w]
-        _integrate(dt, half_skin2, mass, inertia, force, torque, pos, ang, vel, spin,
-                   pos_built, grain)  # fmt: skip
+        _integrate(dt, half_skin2, prm[TURN] > 0.0, mass, inertia, force, torque, pos, ang,
+                   vel, spin, pos_built, grain)  # fmt: skip
         kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
             if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
