@@ -69,9 +69,9 @@ def _mark_not_converged(ax, x, y, converged, colour):
     interpolated record between a converged and a not converged one counts as not)."""
     if converged is None:
         return
-    bad = (np.asarray(converged) < 1.0).any(axis=0) if np.ndim(converged) == 2 else (
-        np.asarray(converged) < 1.0
-    )
+    bad = np.asarray(converged) < 1.0
+    if bad.ndim == 2:  # (run, axis): any run of the group
+        bad = bad.any(axis=0)
     if bad.any():
         ax.plot(np.asarray(x)[bad], np.asarray(y)[bad], "x", color=colour, ms=6, mew=1.5,
                 label=f"not converged ({int(bad.sum())})")  # fmt: skip
