@@ -189,6 +189,18 @@ def cmd_defaults(args) -> int:
     return 0
 
 
+def _preparation(run) -> list[str]:
+    """The sample's preparation and what it left (the iteration-0 record), if it has one."""
+    params = (yaml.safe_load(run.attrs.get("config", "")) or {}).get("case_params") or {}
+    if "preparation" not in params:
+        return []
+    first = {n: float(run[n][0]) for n in ("k0", "compacity", "coordination")
+             if n in run and run[n].size}  # fmt: skip
+    built = ", ".join(f"{n} {v:.4g}" for n, v in first.items())
+    control = "" if params.get("dissolve", True) else "   no-dissolution control"
+    return [f"preparation   {params['preparation']} (initial {built}){control}"]
+
+
 def cmd_info(args) -> int:
     run = netcdf.open_run(args.run)
     lines = [
@@ -201,6 +213,7 @@ def cmd_info(args) -> int:
     ]
     ckpt = checkpoint_path(Path(args.run))
     lines.append(f"checkpoint    {ckpt if ckpt.exists() else 'none'}")
+    lines += _preparation(run)
     if "converged" in run:
         bad = np.flatnonzero(np.asarray(run["converged"]) == 0)
         where = f"; not converged at iterations {bad.tolist()}" if bad.size else ""

@@ -50,6 +50,28 @@ def test_each_iteration_removes_radius_step_of_the_mean_radius(built, config):
     assert fractions[-1] >= 0.3 > fractions[-2]
     assert np.all(np.diff(fractions) > 0)
     assert np.array_equal(state.grains.radius[~d], built.initial_radius[~d])
+    assert case.record(state)["scheduled_fraction"] == pytest.approx(fractions[-1], rel=1e-12)
+
+
+def test_the_control_runs_the_same_iterations_and_removes_nothing(built, config):
+    """dissolve: false: no radius changes, f_d stays 0, and the run stops after as many
+    iterations as the dissolution run, when its scheduled fraction reaches the target."""
+    control = dataclasses.replace(
+        config, case_params=dataclasses.replace(config.case_params, dissolve=False)
+    )
+    state, scheduled = built, []
+    while not case.done(state, control):
+        state = case.step(state, control)
+        rec = case.record(state)
+        assert rec["dissolved_fraction"] == 0.0
+        scheduled.append(rec["scheduled_fraction"])
+    assert np.array_equal(state.grains.radius, built.initial_radius)
+    d = built.grains.kind == DISSOLVABLE
+    dr = 0.05 * built.initial_radius.mean()
+    r0 = built.initial_radius[d]
+    expected = [1 - ((r0 - k * dr) ** 2).sum() / (r0**2).sum() for k in range(1, len(scheduled) + 1)]
+    np.testing.assert_allclose(scheduled, expected, rtol=1e-12)
+    assert scheduled[-1] >= 0.3 > scheduled[-2]  # the dissolution run's stop, same n
 
 
 def test_resume_from_checkpoint_is_identical(built, config, tmp_path):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -66,6 +67,29 @@ def test_recorded_dissolved_area_is_the_sum_of_the_area_losses(states):
     now[b.grains.ident] = polygon.area(b.grains.shape)
     assert rec["dissolved_area"] == pytest.approx(float((a.initial_area - now)[diss_ids].sum()), rel=1e-12)
     assert 0 < rec["dissolved_fraction"] < 0.2
+
+
+def test_the_control_removes_no_area_and_follows_the_schedule(states, config):
+    """dissolve: false: every outline, mass and position of the build is kept through the
+    iteration (only the relaxation moves grains), f_d stays 0, and f_s is the schedule
+    1 − Σ(R_eq,0 − n·size_step·R̄_d,0)²/Σ R_eq,0², as in the dissolution run."""
+    built, dissolved = states
+    control = dataclasses.replace(
+        config, case_params=dataclasses.replace(config.case_params, dissolve=False)
+    )
+    state = oedometer_acid.step(built, control)
+    assert np.array_equal(state.grains.shape, built.grains.shape)
+    assert np.array_equal(state.grains.mass, built.grains.mass)
+    assert state.grains.count == built.grains.count
+    rec = oedometer_acid.record(state)
+    assert rec["dissolved_fraction"] == 0.0 and rec["dissolved_area"] == 0.0
+    d = built.grains.kind == DISSOLVABLE
+    r0 = np.sqrt(polygon.area(built.grains.shape[d]) / np.pi)
+    r1 = r0 - 0.03 * r0.mean()
+    expected = 1 - (r1**2).sum() / (r0**2).sum()
+    assert rec["scheduled_fraction"] == pytest.approx(expected, rel=1e-12)
+    assert oedometer_acid.record(dissolved)["scheduled_fraction"] == rec["scheduled_fraction"]
+    assert oedometer_acid.progress(state, control) == pytest.approx(expected / 0.4, rel=1e-12)
 
 
 def test_quick_run_writes_every_variable_with_units_and_resumes_identically(tmp_path):

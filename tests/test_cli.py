@@ -28,7 +28,9 @@ def test_defaults_run_info(tmp_path, tiny_config):
     ds = netcdf.open_run(run)
     assert ds.sizes["iteration"] > 1
     assert ds.attrs["config"].startswith("case: disk_dissolution")
-    assert "k0" in pfdem("info", str(run)).stdout
+    info = pfdem("info", str(run)).stdout
+    assert "k0" in info
+    assert f"preparation   frictionless (initial k0 {float(ds['k0'][0]):.4g}, compacity" in info
 
 
 def test_relaxations_not_converged_are_counted_or_fail_the_run(tmp_path, tiny_config):

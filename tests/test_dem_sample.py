@@ -29,19 +29,58 @@ def test_dissolvable_counts_match_the_paper():
     assert sample.class_counts(242, p).tolist() == [40, 81, 81, 40]
 
 
+def test_default_square_sides_give_the_papers_count_and_mean():
+    """The default sides (Table 1 with 340 for the printed 440): mean side 420 µm and 84
+    squares at 15 % of 300 grains; the printed 440 would give 437 µm and 79 squares."""
+    ru = np.array([420, 385, 315, 280]) * 1e-6
+    p = np.array([1, 2, 2, 1]) / 6
+    au = np.pi * (p * ru**2).sum()
+    sides = np.array(sample.SQUARE_SIDES)
+    assert (p * sides).sum() == pytest.approx(420e-6, rel=1e-12)
+    assert sample.dissolvable_count(300, 0.15, au, (p * sides**2).sum()) == 84
+    printed = np.array([500, 460, 380, 440]) * 1e-6
+    assert (p * printed).sum() == pytest.approx(436.67e-6, rel=1e-4)
+    assert sample.dissolvable_count(300, 0.15, au, (p * printed**2).sum()) == 79
+
+
 @pytest.fixture(scope="module")
 def packed():
     return sample.generate(MAT, DEMParams(), np.random.default_rng(11), n_grains=120,
                            discretise=False)  # fmt: skip
 
 
-def test_frictionless_packed_sample_k0_near_one_and_top_force_on_target(packed):
-    """Frictionless disks: k0 ∈ [0.8, 1.1] (frictionless packings keep a macroscopic friction
-    angle of ~5°, Peyneau & Roux 2008, so k0 ≈ 0.8–1); top force within 5 %; H/W ≈ 0.6."""
+@pytest.fixture(scope="module")
+def preparations():
+    """k0 of 300 disks built with each preparation, for seeds 0–3: {preparation: [k0, ...]}."""
+    out = {}
+    for preparation in ("frictionless", "frictional"):
+        out[preparation] = []
+        for seed in range(4):
+            s = sample.generate(MAT, DEMParams(), np.random.default_rng(seed), n_grains=300,
+                                discretise=False, preparation=preparation)  # fmt: skip
+            assert s.converged
+            out[preparation].append(dem.measure(s.grains, s.walls, s.contacts).k0)
+    return out
+
+
+def test_frictionless_preparation_k0_near_one_over_seeds(preparations):
+    """Frictionless disks, mean over 4 seeds of 300: k0 ∈ [0.8, 1.1] (frictionless packings
+    keep a macroscopic friction angle of ~5°, Peyneau & Roux 2008, so k0 ≈ 0.8–1)."""
+    assert 0.8 <= np.mean(preparations["frictionless"]) <= 1.1
+
+
+def test_frictional_preparation_starts_lower_for_every_seed(preparations):
+    """Loading with friction (μ = 0.5) locks in less horizontal stress: a lower k0 than the
+    frictionless preparation of the same seed, for every seed."""
+    pairs = zip(preparations["frictional"], preparations["frictionless"], strict=True)
+    assert all(frictional < frictionless for frictional, frictionless in pairs)
+
+
+def test_packed_sample_top_force_on_target(packed):
+    """Frictionless disks: the loading converges, the top force is within 5 %, H/W ≈ 0.6."""
     st = packed.stages[0]
     assert st.converged
     m = dem.measure(packed.grains, packed.walls, packed.contacts)
-    assert 0.8 <= m.k0 <= 1.1
     target = packed.walls.target_force[3]
     assert abs(packed.walls.force[3] - target) <= 0.05 * target
     assert 0.5 <= m.height / m.width <= 0.65
@@ -100,7 +139,7 @@ def test_square_sample_reaches_both_equilibria(seed):
                             dissolvable_shape="square", loading_steps=200_000)  # fmt: skip
     assert all(stage.converged for stage in s.stages)
     assert s.stages[1].steps < 50_000
-    assert s.square.sum() == 21
+    assert s.square.sum() == 22  # 15 % of the surface with the default sides
 
 
 def test_polygon_grain_mass_inertia_and_world_outline():

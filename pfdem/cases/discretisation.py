@@ -72,6 +72,7 @@ class Params:
         0.002, "1", "top line force / (Y·R̄₀) (paper: 4/2000)", gt=0.0
     )
     loading_steps: int = param(500_000, "1", "step cap of the loading of the disk sample", ge=1)
+    preparation: sample.Preparation = oedometer.preparation_param()
     polygon_steps: int = param(6000, "1", "DEM steps of each n-gon loading", ge=1)
     trace_every: int = param(150, "1", "DEM steps between two records of a loading", ge=1)
 
@@ -204,6 +205,7 @@ def build(config: Config) -> State:
         config.material, config.dem, rng,
         n_grains=p.grains, radii=p.radii, fractions=p.fractions, dissolvable_fraction=0.0,
         discretise=False, line_force_factor=p.line_force_factor, loading_steps=p.loading_steps,
+        preparation=p.preparation,
     )  # fmt: skip
     y0, y1 = box(made.walls)[2:]
     start = Loading(

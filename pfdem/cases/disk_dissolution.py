@@ -5,7 +5,10 @@ number, as in the paper) is dissolvable. Each iteration shrinks every dissolvabl
 ``radius_step``·R̄₀ (R̄₀ the initial mean radius of all grains), never below that step
 (the original code's floor), and relaxes the oedometer to equilibrium under the constant top
 force. No phase field. The run stops once ``target_dissolved`` of the initial dissolvable
-surface is gone.
+surface is gone. ``dissolve: false`` is the no-dissolution control: the same iterations and
+relaxations with no radius lost, stopped when the schedule (ΔR per iteration) would have
+reached ``target_dissolved``, so that what the relaxations alone do is a curve beside what
+dissolution does (recorded against ``scheduled_fraction``, the same for both).
 
 =========  ==================================================================
 symbol     meaning
@@ -13,6 +16,7 @@ symbol     meaning
 R̄₀         initial mean radius of all grains, m
 ΔR         radius_step·R̄₀, radius lost per iteration by each dissolvable disk, m
 f_d        dissolved fraction 1 − Σ R_d²/Σ R_d,0² of the dissolvable surface
+f_s        the f_d of the schedule, radii max(R_d,0 − n·ΔR, ΔR) after n iterations
 H₀         box height of the built (iteration 0) equilibrium, m
 =========  ==================================================================
 """
@@ -59,6 +63,10 @@ class Params:
     loading_steps: int = param(
         500_000, "1", "step cap of each loading of the initial sample", ge=1
     )
+    preparation: sample.Preparation = oedometer.preparation_param()
+    dissolve: bool = param(
+        True, "-", "false: the no-dissolution control (same iterations, no radius lost)"
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +85,7 @@ class State:
     dt: float  # s
     dt_ratio: float
     wall_time: float  # s
+    scheduled: float  # 1, f_s
 
 
 def build(config: Config) -> State:
@@ -90,6 +99,7 @@ def build(config: Config) -> State:
         config.material, config.dem, rng,
         n_grains=p.grains, radii=p.radii, fractions=p.fractions, dissolvable_fraction=0.0,
         discretise=False, line_force_factor=p.line_force_factor, loading_steps=p.loading_steps,
+        preparation=p.preparation,
     )  # fmt: skip
     kind = np.zeros(p.grains, int)
     kind[rng.choice(p.grains, int(round(p.dissolvable_fraction * p.grains)), replace=False)] = (
@@ -103,7 +113,9 @@ def build(config: Config) -> State:
     )
 
 
-def _state(iteration, stage: dem.Stage, initial_radius, height, wall_time, built=True) -> State:
+def _state(
+    iteration, stage: dem.Stage, initial_radius, height, wall_time, built=True, scheduled=0.0
+) -> State:
     return State(
         iteration=iteration,
         grains=stage.grains,
@@ -117,21 +129,27 @@ def _state(iteration, stage: dem.Stage, initial_radius, height, wall_time, built
         dt=stage.dt,
         dt_ratio=stage.dt_ratio,
         wall_time=wall_time,
+        scheduled=scheduled,
     )
 
 
 def step(state: State, config: Config) -> State:
-    """Shrink the dissolvable disks by ΔR and relax."""
+    """Shrink the dissolvable disks by ΔR (not in the control) and relax."""
     p = config.case_params
     loss = p.radius_step * float(state.initial_radius.mean())
     diss = state.grains.kind == DISSOLVABLE
-    radius = np.where(diss, np.maximum(state.grains.radius - loss, loss), state.grains.radius)
     t0 = time.perf_counter()
-    grains = dem.with_disk_radii(state.grains, radius)
+    grains = state.grains
+    if p.dissolve:
+        radius = np.where(diss, np.maximum(grains.radius - loss, loss), grains.radius)
+        grains = dem.with_disk_radii(grains, radius)
     stage = dem.relax(grains, state.walls, state.contacts, config.material, config.dem)
+    n = state.iteration + 1
+    r0 = state.initial_radius[diss]
+    scheduled = oedometer.scheduled_fraction(r0, np.maximum(r0 - n * loss, loss))
     return _state(
-        state.iteration + 1, stage, state.initial_radius, state.reference_height,
-        time.perf_counter() - t0,
+        n, stage, state.initial_radius, state.reference_height, time.perf_counter() - t0,
+        scheduled=scheduled,
     )  # fmt: skip
 
 
@@ -141,12 +159,17 @@ def _dissolved(state: State) -> float:
     return 1.0 - float((state.grains.radius[diss] ** 2).sum()) / a0 if a0 > 0 else 0.0
 
 
+def _reached(state: State, config: Config) -> float:
+    """The dissolved fraction, or in the control the scheduled one."""
+    return _dissolved(state) if config.case_params.dissolve else state.scheduled
+
+
 def done(state: State, config: Config) -> bool:
-    return _dissolved(state) >= config.case_params.target_dissolved
+    return _reached(state, config) >= config.case_params.target_dissolved
 
 
 def progress(state: State, config: Config) -> float:
-    return min(1.0, _dissolved(state) / config.case_params.target_dissolved)
+    return min(1.0, _reached(state, config) / config.case_params.target_dissolved)
 
 
 def record(state: State) -> dict[str, float]:
@@ -159,6 +182,7 @@ def record(state: State) -> dict[str, float]:
         "iteration": state.iteration,
         "mean_radius": float(g.radius[diss].mean()),
         "dissolved_fraction": _dissolved(state),
+        "scheduled_fraction": state.scheduled,
         "dissolved_fraction_total": lost / area0,
         "dissolved_area": lost,
         **oedometer.observables(g, state.walls, state.contacts, state.reference_height),

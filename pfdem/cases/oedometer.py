@@ -9,8 +9,17 @@ from __future__ import annotations
 import numpy as np
 
 from pfdem import dem
+from pfdem.config import param
 from pfdem.dem.walls import box
 from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
+
+
+def preparation_param():
+    """The ``case_params.preparation`` of every case that builds an oedometer sample."""
+    return param(
+        "frictionless", "-",
+        "loadings of the sample without friction (the paper's) or with the run's friction",
+    )  # fmt: skip
 
 
 def observables(
@@ -35,6 +44,14 @@ def observables(
         "grains_left": grains.count,
         "dissolvable_left": int((grains.kind == DISSOLVABLE).sum()),
     }
+
+
+def scheduled_fraction(initial: np.ndarray, now: np.ndarray) -> float:
+    """1 − Σ now²/Σ initial²: the surface fraction a schedule of radii ``now`` (D,) m has
+    taken from the dissolvable radii ``initial`` (D,) m. Dissolution runs and their
+    no-dissolution controls share it, so the two are compared iteration by iteration."""
+    total = float((initial**2).sum())
+    return 1.0 - float((now**2).sum()) / total if total > 0 else 0.0
 
 
 def snapshot(iteration: int, grains: Grains, walls: Walls, contacts: Contacts) -> dict:

@@ -16,6 +16,10 @@ One PFDEM iteration, as in the paper:
 4. the DEM relaxes the oedometer to equilibrium, and the observables are measured.
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
+``dissolve: false`` is the no-dissolution control: steps 1–3 are skipped (no material
+removed), the relaxations run as in a dissolution run, and the run stops when the schedule
+would have dissolved ``target_dissolved``. Both record the scheduled fraction f_s, so the
+control is a curve beside the dissolution run, iteration by iteration.
 
 =========  ==================================================================
 symbol     meaning
@@ -23,6 +27,8 @@ symbol     meaning
 R_eq       equivalent radius √(A/π) of a grain, m
 R̄_d,0      initial mean equivalent radius of the dissolvable grains, m
 f_d        dissolved fraction of the initial dissolvable surface
+f_s        the f_d of the schedule: each R_eq,0 less n·size_step·R̄_d,0 after n iterations,
+           0 below ``min_size``·R_eq,0
 H₀         box height of the built (iteration 0) equilibrium, m
 =========  ==================================================================
 """
@@ -95,6 +101,10 @@ class Params:
         0.6, "1", "stop at this dissolved fraction of the dissolvable surface", gt=0.0, lt=1.0
     )
     loading_steps: int = param(500_000, "1", "step cap of each loading of the initial sample", ge=1)
+    preparation: sample.Preparation = oedometer.preparation_param()
+    dissolve: bool = param(
+        True, "-", "false: the no-dissolution control (same iterations, no material removed)"
+    )
 
 
 PROFILES = {
@@ -134,6 +144,7 @@ class State:
     wall_time_dem: float  # s
     wall_time_pf: float  # s
     wall_time_coupling: float  # s
+    scheduled: float = 0.0  # 1, f_s
 
 
 @functools.lru_cache(maxsize=4)
@@ -166,7 +177,7 @@ def build(config: Config) -> State:
         dissolvable_fraction=p.dissolvable_fraction, dissolvable_shape=p.dissolvable_shape,
         dissolvable_sizes=sizes, dissolvable_fractions=p.dissolvable_fractions,
         discretise=True, n_vertices=p.vertices, line_force_factor=p.line_force_factor,
-        loading_steps=p.loading_steps,
+        loading_steps=p.loading_steps, preparation=p.preparation,
     )  # fmt: skip
     stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
     g = stage.grains
@@ -197,9 +208,32 @@ def _keep(grains: Grains, contacts: Contacts, keep: np.ndarray) -> tuple[Grains,
     return Grains(**fields), Contacts(**c)
 
 
+def _scheduled(state: State, config: Config, iteration: int) -> float:
+    """f_s after ``iteration`` iterations."""
+    p = config.case_params
+    r0 = _r_eq(state.initial_area[state.dissolvable_ids])
+    now = r0 - iteration * p.size_step * _initial_dissolvable_radius(state)
+    return oedometer.scheduled_fraction(r0, np.where(now < p.min_size * r0, 0.0, now))
+
+
+def _relax_only(state: State, config: Config) -> State:
+    """The control's iteration: relax the oedometer, remove nothing."""
+    t0 = time.perf_counter()
+    stage = dem.relax(state.grains, state.walls, state.contacts, config.material, config.dem)
+    return dataclasses.replace(
+        state, iteration=state.iteration + 1, grains=stage.grains, walls=stage.walls,
+        contacts=stage.contacts, size_reduction=0.0, removed=0, dem_steps=stage.steps,
+        converged=stage.converged, unbalanced=stage.unbalanced, dt=stage.dt,
+        dt_ratio=stage.dt_ratio, wall_time_dem=time.perf_counter() - t0, wall_time_pf=0.0,
+        wall_time_coupling=0.0, scheduled=_scheduled(state, config, state.iteration + 1),
+    )  # fmt: skip
+
+
 def step(state: State, config: Config) -> State:
     """Dissolve (phase field on the patch), reshape the grains, relax the oedometer."""
     p, pf = config.case_params, config.phasefield
+    if not p.dissolve:
+        return _relax_only(state, config)
     g = state.grains
     diss = np.flatnonzero(g.kind == DISSOLVABLE)
     depth = p.size_step * _initial_dissolvable_radius(state)
@@ -240,7 +274,7 @@ def step(state: State, config: Config) -> State:
         dem_steps=stage.steps, converged=stage.converged, unbalanced=stage.unbalanced,
         dt=stage.dt, dt_ratio=stage.dt_ratio,
         wall_time_dem=time.perf_counter() - t0, wall_time_pf=result.seconds_pf,
-        wall_time_coupling=t_coupling,
+        wall_time_coupling=t_coupling, scheduled=_scheduled(state, config, state.iteration + 1),
     )  # fmt: skip
 
 
@@ -262,12 +296,17 @@ def _dissolved(state: State) -> float:
     return lost / a0 if a0 > 0 else 0.0
 
 
+def _reached(state: State, config: Config) -> float:
+    """The dissolved fraction, or in the control the scheduled one."""
+    return _dissolved(state) if config.case_params.dissolve else state.scheduled
+
+
 def done(state: State, config: Config) -> bool:
-    return _dissolved(state) >= config.case_params.target_dissolved
+    return _reached(state, config) >= config.case_params.target_dissolved
 
 
 def progress(state: State, config: Config) -> float:
-    return min(1.0, _dissolved(state) / config.case_params.target_dissolved)
+    return min(1.0, _reached(state, config) / config.case_params.target_dissolved)
 
 
 def record(state: State) -> dict[str, float]:
@@ -278,6 +317,7 @@ def record(state: State) -> dict[str, float]:
         "iteration": state.iteration,
         "time": state.time,
         "dissolved_fraction": lost / a0,
+        "scheduled_fraction": state.scheduled,
         "dissolved_fraction_total": lost / total,
         "dissolved_area": lost,
         "mean_radius": float(_r_eq(polygon.area(state.grains.shape[diss])).mean())

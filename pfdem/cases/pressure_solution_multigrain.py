@@ -150,6 +150,7 @@ class Params:
         0.2, "J/m^3", "peak E_mec of the calibration contact, which fixes α", gt=0.0
     )
     loading_steps: int = param(500_000, "1", "step cap of each loading of the initial sample", ge=1)
+    preparation: sample.Preparation = oedometer.preparation_param()
 
 
 @dataclass(frozen=True, slots=True)
@@ -298,6 +299,7 @@ def build(config: Config) -> State:
         n_grains=p.grains, radii=p.radii, fractions=p.fractions, dissolvable_fraction=0.0,
         discretise=True, n_vertices=p.vertices, box_factor=1.0 / p.width_factor,
         line_force_factor=p.line_force_factor, loading_steps=p.loading_steps,
+        preparation=p.preparation,
     )  # fmt: skip
     stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
     g = stage.grains

@@ -20,6 +20,11 @@ frictionless loading to equilibrium under F_top; then (``discretise``) each disk
 ``n_vertices``-gon inscribed in it with a random phase and each square replaces its disk with a
 random orientation, and a second frictionless loading. Every draw comes from ``rng``.
 
+Loading frictionless locks in a k0 near 0.8–1 (a frictionless packing keeps a macroscopic
+friction angle of ~5°) that the first rearrangements with friction relax; ``preparation:
+frictional`` loads with the run's friction instead, for a sample that starts near the at-rest
+state of a frictional packing.
+
 The top wall moves at most ``dem.loading_servo_step``·R̄ per step while loading. That limit
 binds only while the wall pushes through the loose packing (80 % of the steps of a 300-disk
 build at 1e-4), so it sets the cost of a build, which grows with the box height, but not the
@@ -31,7 +36,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -105,7 +110,12 @@ def _place(radius: np.ndarray, width: float, height: float, rng: np.random.Gener
 
 
 DISK_RADII = (360e-6, 330e-6, 270e-6, 240e-6)  # m, the paper's dissolvable disks
-SQUARE_SIDES = (500e-6, 460e-6, 380e-6, 440e-6)  # m, the paper's dissolvable squares
+# m, the paper's dissolvable squares. Table 1 prints 500, 460, 380, 440 µm: the 440 is out of
+# the table's decreasing order and gives a mean side of 437 µm and 79 squares at 15 % of 300
+# grains, where the paper quotes 83 squares and the original code a mean side of 420 µm; 340 µm
+# gives both (mean 420 µm, 84 squares), so the 440 is read as a typo for 340.
+SQUARE_SIDES = (500e-6, 460e-6, 380e-6, 340e-6)
+Preparation = Literal["frictionless", "frictional"]
 
 
 def generate(
@@ -126,13 +136,18 @@ def generate(
     loose_factor: float = 1.8,
     line_force_factor: float = 4.0 / 2000.0,
     loading_steps: int = 500_000,
+    preparation: Preparation = "frictionless",
 ) -> Sample:
     """Generate and load a sample (module docstring). Sizes in m: radii of the undissolvable
     disks, radii (disks) or sides (squares) of the dissolvable grains (default: the paper's
     classes for the shape, :data:`DISK_RADII` or :data:`SQUARE_SIDES`); the line force on the
     top wall is ``line_force_factor``·Y·R̄_u N/m. Without ``discretise`` the grains stay exact
     disks after the first loading (squares are then not allowed). ``loading_steps`` caps each
-    loading (the first one compacts the loose packing by about half its height)."""
+    loading (the first one compacts the loose packing by about half its height).
+    ``preparation``: the paper's ``frictionless`` loadings (friction switched on afterwards by
+    the case), or ``frictional`` ones with the run's own grain–grain and grain–wall friction."""
+    if preparation not in get_args(Preparation):
+        raise ValueError(f"preparation must be one of {get_args(Preparation)}, got {preparation!r}")
     if dissolvable_shape not in ("disk", "square"):
         raise ValueError(f"dissolvable_shape must be 'disk' or 'square', got {dissolvable_shape!r}")
     if dissolvable_shape == "square" and not discretise:
@@ -165,9 +180,9 @@ def generate(
     centres, height = _place(radius, width, loose_height, rng)
     top_force = line_force_factor * material.young_modulus * float((pu * ru).sum()) * width
     walls = oedometer(0.0, width, 0.0, height, top_force)
-    loading = dataclasses.replace(
-        dem, friction_grain_grain=0.0, friction_grain_wall=0.0, servo_step=dem.loading_servo_step
-    )
+    loading = dataclasses.replace(dem, servo_step=dem.loading_servo_step)
+    if preparation == "frictionless":
+        loading = dataclasses.replace(loading, friction_grain_grain=0.0, friction_grain_wall=0.0)
     first = relax(
         disks(centres, radius, sigma, kind), walls, Contacts.empty(), material, loading,
         loading_steps,

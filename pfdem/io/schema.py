@@ -51,6 +51,9 @@ VARIABLES: dict[str, Var] = {
     "time": _series("s", "phase-field time elapsed since the start of the run"),
     "mean_radius": _series("m", "mean equivalent radius of the dissolvable grains"),
     "dissolved_fraction": _series("1", "dissolved fraction of the initial dissolvable surface"),
+    "scheduled_fraction": _series(
+        "1", "dissolved fraction the step schedule prescribes at this iteration"
+    ),
     "dissolved_fraction_total": _series("1", "dissolved fraction of the initial total surface"),
     "dissolved_area": _series("m2", "surface dissolved since the start of the run"),
     "size_reduction": _series(
