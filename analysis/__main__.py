@@ -59,6 +59,10 @@ FIGURES = {
     "spread": lambda path, s, out: figures.spread(
         _on_axis(path, s), s["variable"], s["parameter"], out, _window(s), s.get("tolerance"),
     ),
+    "compare": lambda path, s, out: figures.compare(
+        _on_axis(path, s), s["variables"], s.get("axis", "dissolved_fraction"), s.get("by", []),
+        s["hue"], out, s.get("dashed"),
+    ),
     "quartiles": lambda path, s, out: figures.quartiles(
         xr.load_dataset(path), s["variables"], s["x"], s["hue"], out
     ),

@@ -55,11 +55,11 @@ def _grid(count: int, width: float = 4.2, height: float = 3.4):
     return fig, axes[:count]
 
 
-def _band(ax, x, da: xr.DataArray, label_text: str, colour=None, converged=None):
+def _band(ax, x, da: xr.DataArray, label_text: str, colour=None, converged=None, ls="-"):
     """Mean line and Q1–Q3 band over ``run`` of ``da`` (run, axis); where ``converged``
     (run, axis) is below 1 for any run, the mean is marked with a cross."""
     stats = band(da.to_dataset(name="v"), "v")
-    line = ax.plot(x, stats["mean"], label=label_text, color=colour)[0]
+    line = ax.plot(x, stats["mean"], label=label_text, color=colour, ls=ls)[0]
     ax.fill_between(x, stats["q1"], stats["q3"], color=line.get_color(), alpha=0.25, lw=0)
     _mark_not_converged(ax, x, stats["mean"].values, converged, line.get_color())
 
@@ -123,6 +123,55 @@ def curves(
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small")
     return _save(fig, out)
+
+
+def compare(
+    ds: xr.Dataset,
+    variables: Sequence[str],
+    axis: str,
+    by: Sequence[str],
+    hue: str,
+    out: str | Path,
+    dashed: dict | None = None,
+) -> Path:
+    """One row of panels per variable, one column per group of ``by``; in each panel one
+    colour per value of the run-sheet column ``hue`` and, with ``dashed`` = {``column``,
+    ``value``}, the runs having that value dashed (e.g. no-dissolution controls). Lines are
+    the mean over runs, bands Q1–Q3, both only where every run of the line is defined; the
+    legend gives each line's number of runs, crosses mark records not in equilibrium."""
+    groups = _groups(ds, by)
+    fig = Figure(figsize=(4.4 * len(groups), 3.0 * len(variables)))
+    grid = fig.subplots(len(variables), len(groups), squeeze=False, sharex="col")
+    x = ds[axis].values
+    hues = sorted(set(ds[hue].values.tolist()), key=str)
+    colours = {h: f"C{k}" for k, h in enumerate(hues)}
+    control = (np.array([stats.same(v, dashed["value"]) for v in ds[dashed["column"]].values])
+               if dashed else np.zeros(ds.sizes["run"], bool))  # fmt: skip
+    for col, (text, members) in enumerate(groups):
+        for row, var in enumerate(variables):
+            ax = grid[row, col]
+            for h in hues:
+                for is_control in (False, True):
+                    chosen = [r for r in members
+                              if ds[hue].values[r] == h and control[r] == is_control]
+                    if not chosen:
+                        continue
+                    name = f"{hue}={h}{', control' if is_control else ''} ({len(chosen)} runs)"
+                    sub = ds[var].isel(run=chosen)
+                    full = sub.notnull().all("run")
+                    _band(ax, x, sub.where(full), name, colours[h],
+                          _converged(ds, chosen, var), "--" if is_control else "-")
+            if row == 0:
+                ax.set_title(text, fontsize="small")
+            if row == len(variables) - 1:
+                ax.set_xlabel(label(ds[axis], axis), fontsize="small")
+            ax.set_ylabel(label(ds[var], var, 30), fontsize="small")
+            ax.grid(alpha=0.3)
+    handles, labels = grid[0, 0].get_legend_handles_labels()
+    keep = [k for k, t in enumerate(labels) if not t.startswith("not converged")]
+    fig.legend([handles[k] for k in keep], [labels[k] for k in keep], loc="lower center",
+               ncol=min(4, len(keep)), fontsize="small", bbox_to_anchor=(0.5, 0.0))  # fmt: skip
+    return _save(fig, out, rect=(0, 0.06, 1, 1))
 
 
 def runs(ds: xr.Dataset, var: str, axis: str, by: Sequence[str], out: str | Path) -> Path:
@@ -319,10 +368,11 @@ def movie(run: xr.Dataset, out: str | Path, fps: int = 8) -> Path:
     return out
 
 
-def _save(fig, out: str | Path) -> Path:
+def _save(fig, out: str | Path, rect=(0, 0, 1, 1)) -> Path:
+    """Write ``fig`` to ``out`` (PNG), its panels laid out inside ``rect`` (figure fraction)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
+    fig.tight_layout(rect=rect)
     fig.savefig(out, dpi=120)
     return out
 

@@ -12,6 +12,8 @@ spread      Q3 − Q1 over the runs of one parameter value, averaged over the co
 bias        mean over the axis of |mean curve − mean curve of the reference parameter|
 noise       Q3 − Q1 over the late iterations of one run that share a value of ``x``
 reference   the most demanding parameter value (largest N, smallest step): the best estimate
+at          the mean of a variable at given values of the axis, with a Student-t
+            confidence interval over the runs of a group (and of paired differences)
 ==========  ==========================================================================
 """
 
@@ -22,8 +24,9 @@ from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
+from scipy import stats as scipy_stats
 
-from analysis.gather import band
+from analysis.gather import band, on_axis
 
 STATISTICS = ("iqr", "median")
 
@@ -170,3 +173,82 @@ def noise(
     da = xr.DataArray(out, dims=("run", x), coords=coords, name=f"{statistic}_{var}")
     da[x].attrs = gathered[x].attrs
     return da
+
+
+def same(value, reference) -> bool:
+    """Run-sheet values compared as text (``false`` in a sheet, False or 0 once gathered)."""
+    text = str(value).lower()
+    return text == str(reference).lower() or (text, str(reference).lower()) in (
+        ("0", "false"), ("1", "true"), ("false", "0"), ("true", "1"))
+
+
+def mean_interval(values: np.ndarray, confidence: float = 0.95) -> dict:
+    """n, mean and the Student-t ``confidence`` interval of the mean of the finite
+    ``values`` (1-D); the interval is NaN below two values."""
+    v = np.asarray(values, float)
+    v = v[np.isfinite(v)]
+    n = len(v)
+    if n == 0:
+        return {"n": 0, "mean": np.nan, "low": np.nan, "high": np.nan}
+    mean = float(v.mean())
+    if n < 2:
+        return {"n": 1, "mean": mean, "low": np.nan, "high": np.nan}
+    half = float(scipy_stats.t.ppf(0.5 + confidence / 2, n - 1) * v.std(ddof=1) / np.sqrt(n))
+    return {"n": n, "mean": mean, "low": mean - half, "high": mean + half}
+
+
+def _at_table(
+    values: np.ndarray, keys: list[tuple], names: list[str], axis: str,
+    at_values: Sequence[float], confidence: float,
+) -> list[dict]:  # fmt: skip
+    """One row per (group, axis value): the group's ``names`` = key, n, mean, interval;
+    ``values`` (run, axis value), ``keys`` one tuple per run."""
+    out = []
+    for key in sorted(set(keys), key=str):
+        members = [k for k, other in enumerate(keys) if other == key]
+        for j, x in enumerate(at_values):
+            out.append({**dict(zip(names, key, strict=True)), axis: float(x),
+                        **mean_interval(values[members, j], confidence)})  # fmt: skip
+    return out
+
+
+def at(
+    gathered: xr.Dataset,
+    var: str,
+    axis: str,
+    values: Sequence[float],
+    by: Sequence[str],
+    confidence: float = 0.95,
+    difference: dict | None = None,
+) -> dict:
+    """``var`` of every run at the ``values`` of the monotonic series ``axis`` (linear
+    interpolation; a run that did not reach a value does not count), summarised per group of
+    ``by`` as n, mean and a Student-t ``confidence`` interval over runs.
+
+    ``difference`` = {``column``, ``reference``, ``match``}: also the paired differences of
+    every run to its reference run, the one with ``column`` = ``reference`` and the same
+    ``match`` columns (e.g. a dissolution run and its no-dissolution control of the same
+    seed), summarised per group of the ``by`` columns other than ``column``."""
+    grid = on_axis(gathered, axis, np.asarray(values, float))[var].values  # (run, value)
+    keys = list(zip(*(gathered[b].values.tolist() for b in by), strict=True))
+
+    rows = _at_table(grid, keys, list(by), axis, values, confidence)
+    result = {"variable": var, "axis": axis, "at": list(map(float, values)),
+              "confidence": confidence, "rows": rows}  # fmt: skip
+    if difference:
+        column, reference, match = (difference["column"], difference["reference"],
+                                    list(difference["match"]))  # fmt: skip
+        flag = [same(v, reference) for v in gathered[column].values.tolist()]
+        key_of = list(zip(*(gathered[m].values.tolist() for m in match), strict=True))
+        base = {key_of[r]: r for r in range(len(flag)) if flag[r]}
+        pairs = [(r, base[key_of[r]]) for r in range(len(flag))
+                 if not flag[r] and key_of[r] in base]  # fmt: skip
+        if not pairs:
+            raise ValueError(f"no run has a reference run with {column} = {reference}")
+        names = [b for b in by if b != column]
+        diffs = np.array([grid[r] - grid[c] for r, c in pairs])
+        keys = [tuple(gathered[b].values.tolist()[r] for b in names) for r, _ in pairs]
+        rows = _at_table(diffs, keys, names, axis, values, confidence)
+        result["difference"] = {"column": column, "reference": reference, "match": match,
+                                "rows": rows}  # fmt: skip
+    return result

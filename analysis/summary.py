@@ -9,6 +9,10 @@ A summary spec (``summary:`` of a campaign.yaml) has a ``kind``:
     for each recorded quartile prefix, the median and Q1–Q3 against the series ``x`` per
     ``hue`` value and the smallest ``x`` from which max(|Q1|, |Q3|) ≤ ``tolerance``; for each
     ``noise`` variable, the mean over runs of its late Q3 − Q1 and median against ``x``.
+``table``
+    :func:`analysis.stats.at`: ``variable`` at the ``at`` values of ``axis`` per group of
+    ``by``, mean and Student-t ``confidence`` interval over runs, and with ``difference`` the
+    paired differences to reference runs (a dissolution run less its control).
 """
 
 from __future__ import annotations
@@ -103,14 +107,76 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
     return _plain(out)
 
 
-KINDS = {"representative": representative, "convergence": convergence}
+def _interval(row: dict) -> str:
+    if not row["n"]:
+        return "—"
+    if row["low"] is None or not np.isfinite(row["low"]):  # NaN, or None once JSON-ready
+        return f"{row['mean']:.3f} (n = 1)"
+    return f"{row['mean']:.3f} [{row['low']:.3f}, {row['high']:.3f}]"
+
+
+def table(gathered: xr.Dataset, spec: dict) -> dict:
+    """The at-values table of ``spec`` on a gathered dataset (:func:`analysis.stats.at`)."""
+    out = stats.at(
+        gathered, spec["variable"], spec["axis"], spec["at"], spec.get("by", []),
+        spec.get("confidence", 0.95), spec.get("difference"),
+    )  # fmt: skip
+    part = out.get("difference")
+    lines = []
+    for rows, what in ((out["rows"], spec["variable"]),) + (
+        ((part["rows"], f"{spec['variable']} − its {part['column']} = {part['reference']} run"),)
+        if part else ()
+    ):  # fmt: skip
+        groups: dict = {}
+        for row in rows:
+            key = ", ".join(f"{k}={row[k]}" for k in row if k not in
+                            (spec["axis"], "n", "mean", "low", "high"))  # fmt: skip
+            groups.setdefault(key, []).append(f"{row[spec['axis']]:g}: {_interval(row)}")
+        lines += [f"{what} ({key}) at {spec['axis']} " + "; ".join(v)
+                  for key, v in groups.items()]  # fmt: skip
+    conf = f"{100 * out['confidence']:g} %"
+    out["conclusion"] = f"mean [{conf} interval over runs] — " + " | ".join(lines)
+    return _plain(out)
+
+
+KINDS = {"representative": representative, "convergence": convergence, "table": table}
+
+
+def _html_table(rows: list[dict], axis: str) -> str:
+    """Rows of an at-values table as an HTML table, one line per group, one column per
+    axis value (mean, interval and n in each cell)."""
+    keys = [k for k in rows[0] if k not in (axis, "n", "mean", "low", "high")]
+    at = sorted({r[axis] for r in rows})
+    head = "".join(f"<th>{html.escape(k)}</th>" for k in keys) + "".join(
+        f"<th>{html.escape(axis)} = {a:g}</th>" for a in at)
+    lines, seen = [], {}
+    for r in rows:
+        seen.setdefault(tuple(r[k] for k in keys), {})[r[axis]] = r
+    for key, cells in seen.items():
+        tds = "".join(f"<td>{html.escape(str(v))}</td>" for v in key)
+        tds += "".join(
+            f"<td>{html.escape(_interval(cells[a]))} (n = {cells[a]['n']})</td>"
+            if a in cells and cells[a]["n"] else "<td>—</td>" for a in at)  # fmt: skip
+        lines.append(f"<tr>{tds}</tr>")
+    return f"<table border='1' cellpadding='3'><tr>{head}</tr>{''.join(lines)}</table>"
 
 
 def to_html(summary: dict, title: str) -> str:
     """A small self-contained HTML page: the conclusion, then the JSON."""
     body = json.dumps(summary, indent=1)
+    tables = ""
+    if "rows" in summary:  # an at-values table (kind table)
+        conf = f"{100 * summary['confidence']:g} %"
+        tables = (f"<p>{html.escape(summary['variable'])}: mean over runs and its {conf} "
+                  f"Student-t interval</p>{_html_table(summary['rows'], summary['axis'])}")
+        if "difference" in summary:
+            d = summary["difference"]
+            tables += (f"<p>paired difference to the {html.escape(d['column'])} = "
+                       f"{html.escape(str(d['reference']))} run of the same "
+                       f"{html.escape(', '.join(d['match']))}</p>"
+                       f"{_html_table(d['rows'], summary['axis'])}")  # fmt: skip
     return (
         f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
         f"</head><body><h3>{html.escape(title)}</h3><p>{html.escape(summary['conclusion'])}</p>"
-        f"<pre>{html.escape(body)}</pre></body></html>\n"
+        f"{tables}<pre>{html.escape(body)}</pre></body></html>\n"
     )

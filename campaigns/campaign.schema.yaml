@@ -25,14 +25,15 @@ properties:
     type: array
     description: >
       one PNG each; kind curves (mean + IQR band vs axis, panels per variable or per group),
-      runs (every run's curve, a panel per group), spread (Q3 − Q1 over runs vs a parameter),
+      runs (every run's curve, a panel per group), compare (a row per variable, a column per
+      group, a colour per hue value, dashed the runs of one column value), spread (Q3 − Q1 over runs vs a parameter),
       quartiles (recorded <prefix>_q1/_median/_q3 vs a series x per hue), noise (late Q3 − Q1
       or median of a series per x value), trace (one run's series vs x per hue)
     items:
       type: object
       properties:
         name: {type: string, pattern: "^[a-z0-9_]+$"}
-        kind: {enum: [curves, runs, spread, quartiles, noise, trace]}
+        kind: {enum: [curves, runs, compare, spread, quartiles, noise, trace]}
         caption: {type: string}
         variables: {type: array, items: {type: string}, minItems: 1}
         variable: {type: string}
@@ -45,7 +46,15 @@ properties:
         stop: {type: number}
         tolerance: {type: number}
         x: {type: string, description: series on the abscissa (quartiles, noise, trace)}
-        hue: {type: string, description: series whose values get one line each}
+        hue: {type: string, description: series (run-sheet column for compare) whose values get one line each}
+        dashed:
+          type: object
+          description: compare, the runs whose run-sheet column has this value are drawn dashed
+          properties:
+            column: {type: string}
+            value: {type: [string, number, boolean]}
+          required: [column, value]
+          additionalProperties: false
         late: {type: number, exclusiveMinimum: 0, maximum: 1}
         statistic: {enum: [iqr, median]}
         log: {type: boolean}
@@ -53,7 +62,7 @@ properties:
       required: [name, kind, caption]
       additionalProperties: false
       allOf:
-        - if: {properties: {kind: {enum: [curves, quartiles, noise, trace]}}}
+        - if: {properties: {kind: {enum: [curves, compare, quartiles, noise, trace]}}}
           then: {required: [variables]}
         - if: {properties: {kind: {const: runs}}}
           then: {required: [variable]}
@@ -61,16 +70,18 @@ properties:
           then: {required: [variable, parameter]}
         - if: {properties: {kind: {enum: [quartiles, noise, trace]}}}
           then: {required: [x]}
-        - if: {properties: {kind: {enum: [quartiles, trace]}}}
+        - if: {properties: {kind: {enum: [compare, quartiles, trace]}}}
           then: {required: [hue]}
   summary:
     type: object
     description: >
       the conclusions checked from the data (summary.json + summary.html); kind representative
       (least demanding parameter value whose spread and mean-curve bias stay within tolerance)
-      or convergence (quartile and noise tables against a series x)
+      or convergence (quartile and noise tables against a series x) or table (a variable at
+      values of an axis per group, mean and Student-t interval over runs, and paired
+      differences to reference runs)
     properties:
-      kind: {enum: [representative, convergence]}
+      kind: {enum: [representative, convergence, table]}
       variable: {type: string}
       parameter: {type: string}
       better: {enum: [larger, smaller]}
@@ -85,13 +96,27 @@ properties:
       quartiles: {type: array, items: {type: string}}
       noise: {type: array, items: {type: string}}
       late: {type: number, exclusiveMinimum: 0, maximum: 1}
-    required: [kind, tolerance]
+      at: {type: array, items: {type: number}, minItems: 1, description: table, the axis values}
+      by: {type: array, items: {type: string}, description: table, run-sheet columns of a group}
+      confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      difference:
+        type: object
+        description: table, paired differences of each run to its reference run
+        properties:
+          column: {type: string}
+          reference: {type: [string, number, boolean]}
+          match: {type: array, items: {type: string}, minItems: 1}
+        required: [column, reference, match]
+        additionalProperties: false
+    required: [kind]
     additionalProperties: false
     allOf:
       - if: {properties: {kind: {const: representative}}}
-        then: {required: [variable, parameter, better]}
+        then: {required: [variable, parameter, better, tolerance]}
       - if: {properties: {kind: {const: convergence}}}
-        then: {required: [x]}
+        then: {required: [x, tolerance]}
+      - if: {properties: {kind: {const: table}}}
+        then: {required: [variable, axis, at]}
   andrade:
     type: object
     description: Andrade creep fit (JSON + log-log figure) of the first run of the campaign

@@ -7,3 +7,4 @@ campaigns:
   - acid
   - pressure_solution
   - pressure_solution_multigrain
+  - preparation

@@ -14,6 +14,8 @@ from analysis.__main__ import FIGURES, main
 SPECS = {
     "curves": {"variables": ["k0", "contacts_uu"], "by": ["grains"], "step": 0.05},
     "runs": {"variable": "k0", "by": ["grains"], "step": 0.05},
+    "compare": {"variables": ["k0", "contacts_uu"], "by": ["grains"], "hue": "preparation",
+                "dashed": {"column": "dissolve", "value": False}, "step": 0.05},
     "spread": {"variable": "k0", "parameter": "grains", "step": 0.05, "tolerance": 0.05},
     "quartiles": {"variables": ["overlap_error_gg"], "x": "n_vertices", "hue": "overlap_true"},
     "noise": {"variables": ["kinetic_energy"], "x": "n_vertices", "log": True},
@@ -42,7 +44,9 @@ def gathered(tmp_path_factory):
             "kinetic_energy": (("run", "iteration"), np.exp(-it / 5.0)[None, :] / n),
             "dem_time": (("run", "iteration"), np.tile(np.tile(np.arange(10.0), 2), (4, 1))),
         },
-        coords={"run": np.arange(4), "iteration": it, "grains": ("run", [50, 50, 100, 100])},
+        coords={"run": np.arange(4), "iteration": it, "grains": ("run", [50, 50, 100, 100]),
+                "preparation": ("run", ["a", "b", "a", "b"]),
+                "dissolve": ("run", [True, False, True, False])},
     )  # fmt: skip
     path = tmp_path_factory.mktemp("g") / "gathered.nc"
     ds.to_netcdf(path)
@@ -71,3 +75,18 @@ def test_summary_writes_json_and_html(gathered, tmp_path):
     iqr = result["noise"]["kinetic_energy"]["iqr_mean"]
     assert iqr[1] < iqr[0]
     assert result["conclusion"] in out_html.read_text()
+
+
+def test_table_summary_writes_html_tables(gathered, tmp_path):
+    """kind table: one HTML table of k0 at the axis values per group, one of the paired
+    differences to the dissolve = false runs (n per cell; — where no run reached)."""
+    spec = {"kind": "table", "variable": "k0", "axis": "dissolved_fraction", "at": [0.0, 0.9],
+            "by": ["grains", "dissolve"],
+            "difference": {"column": "dissolve", "reference": False, "match": ["grains"]}}
+    out_json, out_html = tmp_path / "t.json", tmp_path / "t.html"
+    assert main(["summary", json.dumps(spec), str(gathered), str(out_json), str(out_html)]) == 0
+    result = json.loads(out_json.read_text())
+    page = out_html.read_text()
+    assert page.count("<table") == 2 and "(n = 1)" in page and "<td>—</td>" in page
+    assert {r["n"] for r in result["rows"] if r["dissolved_fraction"] == 0.9} == {0}
+    assert len(result["difference"]["rows"]) == 4  # 2 grain counts × 2 axis values

@@ -149,3 +149,29 @@ def test_series_table_and_convergence_threshold():
         g, {"x": "n_vertices", "hue": "overlap_true", "quartiles": ["e"], "tolerance": 0.01}
     )
     assert out["quartiles"]["e"]["0.1"]["within_tolerance_from"] is None
+
+
+def test_at_values_mean_student_interval_and_paired_differences():
+    """k0 = level − slope·f per run, read at f = 0.1 and 0.3 (between records: linear
+    interpolation), n, mean and the t interval mean ± t₀.₉₇₅,ₙ₋₁·s/√n per group; the paired
+    differences run − control of the same seed; a value no run reached has n = 0."""
+    f = np.linspace(0.0, 0.4, 5)  # 0, 0.1, ..., 0.4
+    level = np.array([0.9, 1.0, 1.1, 0.9, 1.0, 1.1])
+    slope = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])  # runs 0–2 dissolve, 3–5 are controls
+    ds = xr.Dataset(
+        {"f": (("run", "iteration"), np.tile(f, (6, 1))),
+         "k0": (("run", "iteration"), level[:, None] - slope[:, None] * f[None, :])},
+        coords={"dissolve": ("run", [True] * 3 + [False] * 3), "seed": ("run", [0, 1, 2] * 2)},
+    )  # fmt: skip
+    out = stats.at(ds, "k0", "f", [0.1, 0.3, 0.5], ["dissolve"],
+                   difference={"column": "dissolve", "reference": False, "match": ["seed"]})
+    rows = {(r["dissolve"], r["f"]): r for r in out["rows"]}
+    half = 4.302652729911275 * 0.1 / np.sqrt(3)  # t(0.975, 2)·s/√3 with s = 0.1
+    r = rows[(True, 0.3)]
+    assert r["n"] == 3 and r["mean"] == pytest.approx(0.7, abs=1e-12)
+    assert (r["low"], r["high"]) == pytest.approx((0.7 - half, 0.7 + half), abs=1e-9)
+    assert rows[(False, 0.1)]["mean"] == pytest.approx(1.0, abs=1e-12)
+    assert rows[(True, 0.5)]["n"] == 0
+    diff = {d["f"]: d for d in out["difference"]["rows"]}
+    assert diff[0.3]["n"] == 3 and diff[0.3]["mean"] == pytest.approx(-0.3, abs=1e-12)
+    assert diff[0.3]["high"] - diff[0.3]["low"] == pytest.approx(0.0, abs=1e-9)
