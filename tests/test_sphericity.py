@@ -166,9 +166,15 @@ def test_sphericity_square():
 
 def test_sphericity_rectangle_2_to_1():
     """a × b rectangle: R_circ = √(a²+b²)/2, R_in = b/2, S_perim = 2√(πab)/(2(a+b)),
-    S_WL = b/a."""
+    S_WL = b/a with the minimum bounding rectangle; with the Feret extents the length is the
+    diagonal d = √(a²+b²) and the width the extent across it, 2ab/d, so S_WL = 2ab/d² = 0.8."""
     a, b = 2.0, 1.0
-    s = geo.sphericity(geo.rotate(_rectangle(a, b, 12), 1.1), RTOL_IN)
+    rectangle = geo.rotate(_rectangle(a, b, 12), 1.1)
+    feret = geo.sphericity(rectangle, RTOL_IN)
+    d = np.hypot(a, b)
+    assert (feret.length, feret.width) == pytest.approx((d, 2 * a * b / d), rel=1e-12)
+    assert feret.width_to_length == pytest.approx(0.8, rel=1e-12)
+    s = geo.sphericity(rectangle, RTOL_IN, "min_rectangle")
     r_circ = np.hypot(a, b) / 2
     assert s.area == pytest.approx(a * b / (np.pi * r_circ**2), rel=1e-12)
     assert s.diameter == pytest.approx(np.sqrt(a * b / np.pi) / r_circ, rel=1e-12)
@@ -198,6 +204,33 @@ def test_sphericity_ellipse():
     assert s_perim / p_high <= s.perimeter <= s_perim / p_low
     assert 4 * a * b * np.cos(delta / 2) ** 2 <= s.length * s.width <= 4 * a * b * (1 + 1e-12)
     assert s.width_to_length == pytest.approx(b / a, rel=delta**2)
+
+
+@pytest.mark.parametrize("n", [3, 5, 6, 8, 80])
+def test_both_width_lengths_on_regular_polygons(n):
+    """Regular n-gon of circumradius R: Feret length 2R (n even) or 2R sin((n−1)π/(2n))
+    (n odd, the longest diagonal), and the extent across it 2R cos(π/n) (n ≡ 2 mod 4),
+    R(1 + cos(π/n)) (n odd) or 2R (n ≡ 0 mod 4); the minimum bounding rectangle gives the
+    same ratio for these polygons."""
+    r = 1e-4
+    poly = geo.disk(r, n, phase=0.37) + [1e-3, 2e-3]
+    length, width = geo.feret_extents(poly)
+    if n % 2:
+        expected = (2 * r * np.sin((n - 1) * np.pi / (2 * n)), r * (1 + np.cos(np.pi / n)))
+    elif n % 4:
+        expected = (2 * r, 2 * r * np.cos(np.pi / n))
+    else:
+        expected = (2 * r, 2 * r)
+    assert (length, width) == pytest.approx(expected, rel=1e-12)
+    feret = geo.sphericity(poly, RTOL_IN, "feret").width_to_length
+    rect = geo.sphericity(poly, RTOL_IN, "min_rectangle").width_to_length
+    assert feret == pytest.approx(expected[1] / expected[0], rel=1e-12)
+    assert rect == pytest.approx(feret, rel=1e-9)
+
+
+def test_unknown_width_length_is_a_clear_error():
+    with pytest.raises(ValueError, match="width_length must be one of"):
+        geo.sphericity(geo.disk(1e-4, 8), RTOL_IN, "caliper")
 
 
 def test_sphericity_invariant_and_batched():

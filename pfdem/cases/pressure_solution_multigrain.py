@@ -47,9 +47,11 @@ relaxation); the profiles raise ``dem.overlap_limit``, an input check, to 0.6 fo
 α calibration (once, at build): two disks of radius R̄ on the run's mesh, pressed together by
 the force one column of mean grains carries under the line force, F = σ_I·2R̄, overlap by
 δ = (F/k)^{2/3} with the full Hertz constant (√R* included; the original omitted it and got
-δ ≈ 930 µm > 2R̄); α sets that contact's peak E_mec to ``calibration_level`` (0.2, the
-paper's stability level). A contact loaded like the calibration pair then sits at that
-level, a contact twice as loaded at 2^{5/3} times it.
+δ ≈ 930 µm > 2R̄); α sets that contact's peak E_mec to ``calibration_level`` (0.06: Table
+3's α = 0.06·Σ min η, against the stability level 0.2 of the two-grain case; 8 quick grains
+over 10 iterations reach a strain of 0.0051 at 0.06 and 0.0062 at 0.2, the time step control
+then allowing 0.78 s of phase-field time instead of 0.21 s). A contact loaded like the
+calibration pair then sits at that level, a contact twice as loaded at 2^{5/3} times it.
 
 Phase-field section (profiles ``quick`` and ``paper``): Table 3 mapped to SI (κ_η 0.01 →
 1e-14 J/m, κ_c 50 → 5e-11 m²/s, χ 0.5, L 1, dt₀ 0.01 s) and the double-well height of the
@@ -84,7 +86,7 @@ from pfdem.coupling import dem_to_pf, energy, pf_to_dem, pressure
 from pfdem.dem import sample
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import sphericity
+from pfdem.geometry.sphericity import WidthLength, sphericity
 from pfdem.state import DISSOLVABLE, Contacts, Fields, Grains, Walls
 
 _TABLE_3 = {
@@ -147,10 +149,15 @@ class Params:
         gt=0.0,
     )
     calibration_level: float = param(
-        0.2, "J/m^3", "peak E_mec of the calibration contact, which fixes α", gt=0.0
+        0.06, "J/m^3", "peak E_mec of the calibration contact, which fixes α (Table 3)", gt=0.0
     )
     loading_steps: int = param(500_000, "1", "step cap of each loading of the initial sample", ge=1)
     preparation: sample.Preparation = oedometer.preparation_param()
+    width_length: WidthLength = param(
+        "feret", "-",
+        "length and width of the width-to-length sphericity: maximum Feret length and the "
+        "extent across it (the original code) or the minimum-area bounding rectangle",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)
@@ -259,8 +266,8 @@ def _calibrate(config: Config, ws: _Workspace) -> tuple[float, float]:
     return energy.calibrate(eta[0], eta[1], u, ctx.mass, level=p.calibration_level), delta
 
 
-def _sphericity(outlines: np.ndarray) -> np.ndarray:
-    s = sphericity(outlines)
+def _sphericity(outlines: np.ndarray, config: Config) -> np.ndarray:
+    s = sphericity(outlines, width_length=config.case_params.width_length)
     return np.stack([s.area, s.diameter, s.circle_ratio, s.perimeter, s.width_to_length], -1)
 
 
@@ -320,7 +327,7 @@ def build(config: Config) -> State:
         ws, config, eta_g, grains, stage.contacts, np.zeros(ctx.n_nodes), alpha
     )
     measures = Measures(
-        sphericity=_sphericity(outlines), eta_integral=float((fields.eta @ ctx.mass).sum()),
+        sphericity=_sphericity(outlines, config), eta_integral=float((fields.eta @ ctx.mass).sum()),
         solute_integral=0.0, dt_pf=0.0, interpolation_change=0.0, solute_moved=0.0,
         dem_steps=stage.steps, converged=stage.converged and made.converged,
         unbalanced=stage.unbalanced, dt_dem=stage.dt,
@@ -386,7 +393,7 @@ def step(state: State, config: Config) -> State:
     t1 = time.perf_counter()
     eta_g = pressure.split(fields.eta, state.variable, state.centre, state.reach, ctx.x)
     shaped = _reshape(ws, state.grains, eta_g, p.vertices, state.iteration + 1)
-    roundness = _sphericity(dem.world_vertices(shaped))
+    roundness = _sphericity(dem.world_vertices(shaped), config)
     t2 = time.perf_counter()
     stage = dem.relax(shaped, state.walls, state.contacts, config.material, config.dem)
     t3 = time.perf_counter()

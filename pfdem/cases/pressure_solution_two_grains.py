@@ -69,7 +69,7 @@ from pfdem import phasefield as pf
 from pfdem.config import Config, ConfigError, param
 from pfdem.coupling import dem_to_pf, energy, pf_to_dem, pressure
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import sphericity
+from pfdem.geometry.sphericity import WidthLength, sphericity
 from pfdem.state import Fields
 
 _TABLE_2 = {
@@ -121,6 +121,11 @@ class Params:
     calibration_level: float = param(
         0.2, "J/m^3", "peak E_mec of the initial contact, which fixes α (stability level)", gt=0.0
     )
+    width_length: WidthLength = param(
+        "feret", "-",
+        "length and width of the width-to-length sphericity: maximum Feret length and the "
+        "extent across it (the original code) or the minimum-area bounding rectangle",
+    )  # fmt: skip
 
 
 @dataclass(frozen=True, slots=True)
@@ -241,7 +246,7 @@ def _maps(ws: _Workspace, config: Config, eta: np.ndarray, alpha: float, u_el: f
 def _measures(ws, config, fields, mech, outlines, *, time, approach, overlap, dt, change, moved):
     p = config.case_params
     d0 = (2.0 - p.overlap) * p.radius
-    s = sphericity(outlines[0])
+    s = sphericity(outlines[0], width_length=p.width_length)
     centre_c = float((ws.ctx.probes @ fields.c)[0])
     eta_int = fields.eta @ ws.ctx.mass
     return Measures(

@@ -5,6 +5,7 @@ and the five sphericity indices."""
 from pfdem.geometry.extremal import (
     bounding_rectangle,
     convex_hull,
+    feret_extents,
     max_inscribed_circle,
     min_enclosing_circle,
 )
@@ -34,6 +35,7 @@ __all__ = [
     "contains",
     "convex_hull",
     "disk",
+    "feret_extents",
     "max_inscribed_circle",
     "min_enclosing_circle",
     "monte_carlo",

@@ -11,6 +11,8 @@ per-polygon work is compiled (numba), the algorithms being sequential.
   vertices; expected O(H), exact up to round-off).
 - minimum-area bounding rectangle: one side lies on a hull edge (Freeman & Shapira 1975), so
   rotating calipers over the H hull edges find it exactly in O(H).
+- Feret extents: the maximum Feret length (the largest vertex-to-vertex distance) and the
+  extent of the polygon perpendicular to it, vectorised over the V² vertex pairs.
 - largest inscribed circle: the maximum over the polygon of the distance to the nearest EDGE,
   found by a quadtree branch and bound (as in Mapbox's polylabel): a cell of half-size h
   around c can hold no point farther than d(c) + √2·h from the boundary, so cells that
@@ -23,7 +25,8 @@ symbol  meaning
 H       number of convex hull vertices
 R_circ  radius of the minimum enclosing circle, m
 R_in    radius of the largest inscribed circle, m
-d1, d2  length and width (long and short sides of the minimum-area bounding rectangle), m
+d1, d2  length and width (long and short sides of the minimum-area bounding rectangle, or
+        the maximum Feret length and the extent across it), m
 ======  ======================================================
 """
 
@@ -304,6 +307,23 @@ def bounding_rectangle(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np
         _unbatch(width, vertices),
         _unbatch(angle, vertices),
     )
+
+
+def feret_extents(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Maximum Feret length d1 (the largest distance between two vertices) and the extent d2
+    of the polygon perpendicular to that pair, of polygons ``(V, 2)`` or ``(G, V, 2)`` m;
+    each ``()`` / ``(G,)`` m. (The original code's length and width: a 2:1 rectangle has
+    d2/d1 = 4/5, against 1/2 for the minimum-area bounding rectangle.)"""
+    v = _check(vertices)
+    gap = v[:, :, None, :] - v[:, None, :, :]  # (G, V, V, 2)
+    squared = (gap**2).sum(axis=-1).reshape(v.shape[0], -1)
+    far = squared.argmax(axis=1)
+    pair = gap.reshape(v.shape[0], -1, 2)[np.arange(v.shape[0]), far]  # (G, 2)
+    length = np.sqrt(squared[np.arange(v.shape[0]), far])
+    across = np.stack([-pair[:, 1], pair[:, 0]], axis=-1) / length[:, None]
+    projection = (v * across[:, None, :]).sum(axis=-1)
+    width = projection.max(axis=1) - projection.min(axis=1)
+    return _unbatch(length, vertices), _unbatch(width, vertices)
 
 
 def max_inscribed_circle(

@@ -8,10 +8,13 @@
     width-to-length sphericity d2 / d1
 
 A_s and P_s are the exact polygon area and perimeter, R_circ the minimum circumscribing circle
-(Welzl), R_in the largest inscribed circle (distance to the edges, within ``rtol``), and the
-length d1 and width d2 the long and short sides of the minimum-area bounding rectangle
-(rotating calipers), which is how Zheng & Hryciw's own implementation measures them. Every
-index is 1 for a circle and lies in (0, 1]. See :mod:`pfdem.geometry.extremal` for the
+(Welzl), R_in the largest inscribed circle (distance to the edges, within ``rtol``). The
+length d1 and width d2 are, with ``width_length="feret"`` (the default, the original code's),
+the maximum Feret length and the extent across it, or with ``"min_rectangle"`` the long and
+short sides of the minimum-area bounding rectangle (rotating calipers), which is how Zheng &
+Hryciw's own implementation measures them. The two agree on disks, regular polygons and
+ellipses and differ on elongated angular grains (a 2:1 rectangle: 0.8 and 0.5). Every index
+is 1 for a circle and lies in (0, 1]. See :mod:`pfdem.geometry.extremal` for the
 algorithms.
 
 ======  ======================================================
@@ -28,12 +31,14 @@ d1, d2  length and width of the grain, m
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal, get_args
 
 import numpy as np
 
 from pfdem.geometry.extremal import (
     INSCRIBED_RTOL,
     bounding_rectangle,
+    feret_extents,
     max_inscribed_circle,
     min_enclosing_circle,
 )
@@ -55,19 +60,32 @@ class Sphericity:
     width: np.ndarray  # d2, m
 
 
-def sphericity(vertices: np.ndarray, rtol: float = INSCRIBED_RTOL) -> Sphericity:
+WidthLength = Literal["feret", "min_rectangle"]
+
+
+def sphericity(
+    vertices: np.ndarray, rtol: float = INSCRIBED_RTOL, width_length: WidthLength = "feret"
+) -> Sphericity:
     """Zheng & Hryciw's five sphericity indices of polygons ``(V, 2)`` or ``(G, V, 2)`` m.
 
     Either orientation is accepted; ``rtol`` is the relative tolerance of R_in (the only
-    length not computed exactly). ValueError for a polygon of zero area.
+    length not computed exactly); ``width_length`` chooses d1 and d2 (module docstring).
+    ValueError for a polygon of zero area or an unknown ``width_length``.
     """
+    if width_length not in get_args(WidthLength):
+        raise ValueError(
+            f"width_length must be one of {get_args(WidthLength)}, got {width_length!r}"
+        )
     if np.ndim(vertices) not in (2, 3):
         raise ValueError(f"vertices must have shape (V, 2) or (G, V, 2), got {np.shape(vertices)}")
     props = properties(vertices)
     a = np.abs(props.area)
     _, r_circ = min_enclosing_circle(vertices)
     _, r_in = max_inscribed_circle(vertices, rtol)
-    length, width, _ = bounding_rectangle(vertices)
+    if width_length == "feret":
+        length, width = feret_extents(vertices)
+    else:
+        length, width, _ = bounding_rectangle(vertices)
     return Sphericity(
         area=a / (np.pi * r_circ**2),
         diameter=np.sqrt(a / np.pi) / r_circ,
