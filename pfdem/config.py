@@ -164,7 +164,8 @@ class DEMParams:
     overlap_limit: float = param(
         0.2,
         "1",
-        "an initial overlap above this fraction of the smaller radius is an input error",
+        "an initial overlap above this fraction of the smaller radius, between grains not "
+        "yet in contact, is an input error",
         gt=0.0,
     )
     rotation: Literal["free", "blocked"] = param(

@@ -230,6 +230,19 @@ def test_initial_overlap_above_limit_is_an_error_naming_the_grains():
         dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
 
 
+def test_a_deep_overlap_carried_by_a_contact_is_not_an_input_error():
+    """The same 0.5 R overlap in the incoming contact list (the DEM's own state, e.g. a small
+    dissolving grain in a force chain) is accepted and pushed apart."""
+    g = _two("disk", -0.5 * R, 0.0)
+    made = dem.run(g, NO_WALLS, Contacts.empty(), MAT, dataclasses.replace(DEMParams(),
+                   overlap_limit=1.0), 1)  # fmt: skip
+    assert made.contacts.overlap[0] == pytest.approx(0.5 * R, rel=1e-2)
+    after = dem.run(made.grains, NO_WALLS, made.contacts, MAT, DEMParams(), 3)
+    assert after.contacts.overlap[0] < made.contacts.overlap[0]
+    with pytest.raises(dem.DEMError, match=r"grain 0 and grain 1"):  # without the contact
+        dem.run(made.grains, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 3)
+
+
 def test_time_step_above_critical_is_an_error():
     """dt > Δt_crit = π L_min/(0.1631ν + 0.8766)·√(ρ/G) → DEMError."""
     g = _two("disk", 1e-6, 0.0)

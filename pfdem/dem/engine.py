@@ -299,7 +299,11 @@ class _Work:
         return grains, walls, contacts
 
 
-def _check_input(grains: Grains, walls: Walls, dem: DEMParams) -> None:
+def _check_input(grains: Grains, walls: Walls, contacts: Contacts, dem: DEMParams) -> None:
+    """Finite, positive state; no overlap deeper than ``overlap_limit`` × the smaller radius
+    between grains (or a grain and a wall) that are not in ``contacts``: a contact carried
+    over from an earlier relaxation is the DEM's own equilibrium (a small dissolving grain in
+    a force chain can reach 0.2 R legitimately), a new one that deep is an input error."""
     for name in ("position", "angle", "velocity", "spin"):
         arr = getattr(grains, name).reshape(grains.count, -1)
         bad = ~np.isfinite(arr).all(axis=1)
@@ -315,7 +319,8 @@ def _check_input(grains: Grains, walls: Walls, dem: DEMParams) -> None:
     i, j, delta = overlaps(grains, walls)
     r = grains.radius
     limit = dem.overlap_limit * np.where(j >= 0, np.minimum(r[i], r[np.maximum(j, 0)]), r[i])
-    bad = delta > limit
+    known = np.isin(_pair_key(i, j, grains.count), _pair_key(contacts.i, contacts.j, grains.count))
+    bad = (delta > limit) & ~known
     if bad.any():
         k = int(np.argmax(delta / limit))
         a, b = int(i[k]), int(j[k])
@@ -324,6 +329,12 @@ def _check_input(grains: Grains, walls: Walls, dem: DEMParams) -> None:
             f"initial overlap {delta[k]:.3e} m between grain {int(grains.ident[a])} and {other} "
             f"exceeds overlap_limit × radius = {limit[k]:.3e} m"
         )
+
+
+def _pair_key(i: np.ndarray, j: np.ndarray, count: int) -> np.ndarray:
+    """One integer per unordered grain pair, or per grain and wall (j < 0)."""
+    low, high = np.where(j >= 0, np.minimum(i, j), i), np.where(j >= 0, np.maximum(i, j), j)
+    return low.astype(np.int64) * (count + 8) + (high + 4)
 
 
 def overlaps(grains: Grains, walls: Walls) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -404,7 +415,7 @@ def _stage(grains, walls, contacts, material, dem, n_max, dt, until_equilibrium)
     dt = dem.dt_fraction * crit if dt is None else float(dt)
     if not (math.isfinite(dt) and 0.0 < dt <= crit):
         raise DEMError(f"dt = {dt:.3e} s must be in (0, Δt_crit = {crit:.3e} s]")
-    _check_input(grains, walls, dem)
+    _check_input(grains, walls, contacts, dem)
     work = _Work(grains, walls, contacts, material, dem, dt)
     r_mean = float(grains.radius.mean())
     if until_equilibrium:
