@@ -127,10 +127,12 @@ def cmd_andrade(args) -> int:
     run = open_run(args.run)
     t, eps = run["time"].values, run["vertical_strain"].values
     result = {
-        "free": asdict(andrade.fit(t, eps, args.late)),
-        "fixed_one_third": asdict(andrade.fit_fixed(t, eps, late_fraction=args.late)),
+        "paper": asdict(andrade.paper(t, eps, skip_fraction=args.skip)),
+        "loglog": asdict(andrade.loglog(t, eps, skip_fraction=args.skip)),
+        "free": asdict(andrade.free(t, eps, late_fraction=args.late)),
     }
-    Path(args.out).write_text(json.dumps(result, indent=2))
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(result, indent=2, ensure_ascii=False) + "\n")
     if args.figure:
         figures.creep(run, result, args.figure)
     return 0
@@ -171,11 +173,24 @@ def parser() -> argparse.ArgumentParser:
     m.add_argument("out")
     m.set_defaults(func=cmd_movie)
 
-    a = sub.add_parser("andrade", help="Andrade fits of the vertical strain")
+    a = sub.add_parser(
+        "andrade", help="the paper, loglog and free Andrade estimators of the vertical strain"
+    )
     a.add_argument("run")
-    a.add_argument("out", help="JSON to write")
-    a.add_argument("--late", type=float, default=0.5, help="late part of the time span fitted")
-    a.add_argument("--figure", help="also draw the fit and the normalised quantities (PNG)")
+    a.add_argument("out", help="JSON to write, keys paper, loglog and free")
+    a.add_argument(
+        "--skip",
+        type=float,
+        default=0.2,
+        help="paper and loglog window: the records after the first SKIP of the run (0.2)",
+    )
+    a.add_argument(
+        "--late",
+        type=float,
+        default=0.5,
+        help="free fit window: t >= (1 - LATE)·t_max, the late part of the time span (0.5)",
+    )
+    a.add_argument("--figure", help="also draw the three laws and the normalised quantities (PNG)")
     a.set_defaults(func=cmd_andrade)
     return top
 

@@ -1,118 +1,264 @@
-"""Andrade creep fits: ε(t) = ε₀ + k·t^m on the late-time part of a strain series.
+"""Andrade creep estimators for a strain series ε(t): ``paper``, ``loglog`` and ``free``.
 
-Pressure solution compacts a granular sample like Andrade creep, with m = 1/3 in the long
-run (paper §4). :func:`fit` estimates ε₀, k and m by non-linear least squares and gives a
-confidence interval on m from the parameter covariance (Student t); :func:`fit_fixed` is the
-paper's variant with m held at 1/3, a linear least-squares problem in (ε₀, k).
+Pressure solution compacts a granular sample like Andrade creep, ε ∝ t^{1/3} in the long run
+(paper §4). The paper never fitted an exponent; three estimators are offered, each returning
+an :class:`AndradeFit` (name, values, 95 % intervals, window, warnings):
 
-======  ===============================================
-symbol  meaning
-======  ===============================================
-t       time, s
-ε       vertical strain, 1
-m       creep exponent, 1
-k       creep coefficient, 1/s^m
-======  ===============================================
+:func:`paper`
+    The paper's post-processing (PFDEM_ACS ``PostProcess/postprocess.py``): the slope is held
+    at m = 1/3 and log k = mean over the window of (log ε − ⅓ log t), so ε = k·t^{1/3}. The
+    window is by **records**, as in the original loop ``if i > 0.2*len(L_t)``: the samples of
+    index i > skip·N (N records in the whole series, skip = 0.2), keeping only ε > 0, t > 0.
+    The interval on k is the Student-t interval of that mean (N_w − 1 degrees of freedom).
+:func:`loglog`
+    Least-squares line log ε = log k + m·log t, no ε₀, on the same window as ``paper`` by
+    default (``skip_fraction``); the intervals on m and log k are Student t on the regression
+    slope and intercept (N_w − 2 degrees of freedom). Warns, like ``free``, when the window
+    spans less than a decade in t.
+:func:`free`
+    Non-linear least squares ε = ε₀ + k·t^m with 0 < m ≤ 1 (:func:`scipy.optimize.curve_fit`
+    with bounds) on a window by **time span**: t ≥ (1 − late)·t_max, late = 0.5 (the late
+    half). The intervals are Student t (N_w − 3 degrees of freedom) on a sandwich (HC1)
+    estimate of the parameter covariance, which keeps its level when the noise grows with ε as
+    a multiplicative one does (the delta method carries it to k). ε₀ trades off against m, so
+    this fit warns (:class:`AndradeWarning`, also listed in ``warnings``) when its window spans
+    less than a decade in t, when an interval is wider (high − low) than its value, when m ends
+    on a bound, or when the covariance is not finite.
+
+Logarithms are natural here; the paper's log₁₀ gives the same k. ``residual_rms`` is the
+rms of ε − law(t) over the window for all three, so they compare in strain units.
+
+===========  ===================================================================
+symbol       meaning
+===========  ===================================================================
+ε            vertical strain, 1
+t            time, s
+k            creep coefficient, 1/s^m
+m            creep exponent, 1 (1/3 held fixed by ``paper``)
+ε₀           strain offset of ``free``, 1 (0 for ``paper`` and ``loglog``)
+N, N_w       records in the series, samples in the window
+skip         fraction of the records skipped at the start (``paper``, ``loglog``), 1
+late         fraction of the time span [0, t_max] fitted, from the end (``free``), 1
+t_start/end  first and last time of the window, s
+===========  ===================================================================
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize, stats
 
+M_MIN = 1e-6
+"""Lower bound of m in :func:`free` (the bound is 0 < m ≤ 1)."""
+
+
+class AndradeWarning(UserWarning):
+    """An Andrade fit whose value should not be trusted as it stands."""
+
 
 @dataclass(frozen=True, slots=True)
 class AndradeFit:
-    """Fitted ε(t) = ε₀ + k·t^m and the uncertainty of the exponent."""
+    """ε(t) = ε₀ + k·t^m from one estimator, its intervals and the window it used."""
 
-    eps0: float  # 1
+    name: str  # "paper", "loglog" or "free"
     k: float  # 1/s^m
     m: float  # 1
-    m_low: float  # lower bound of the confidence interval on m
-    m_high: float  # upper bound
-    k_stderr: float
-    residual_rms: float  # 1
-    points: int  # samples used in the fit
-    t_start: float  # s, first time used
+    eps0: float  # 1, 0 unless name == "free"
+    k_low: float  # 1/s^m, bounds of the interval on k
+    k_high: float
+    m_low: float  # 1, bounds of the interval on m (both m for "paper")
+    m_high: float
+    confidence: float  # level of the intervals
+    residual_rms: float  # 1, rms of ε − law(t) over the window
+    window: str  # the rule that chose the samples
+    t_start: float  # s, first time in the window
+    t_end: float  # s, last time in the window
+    points: int  # samples in the window
+    warnings: tuple[str, ...]  # also emitted as AndradeWarning; a JSON list in andrade.json
 
 
-def _late(t: np.ndarray, eps: np.ndarray, late_fraction: float) -> tuple[np.ndarray, np.ndarray]:
+def _series(t, eps) -> tuple[np.ndarray, np.ndarray]:
     t = np.asarray(t, dtype=float)
     eps = np.asarray(eps, dtype=float)
     if t.shape != eps.shape or t.ndim != 1:
         raise ValueError(f"t and eps must be 1-D of the same length, got {t.shape} and {eps.shape}")
-    if not 0 < late_fraction <= 1:
-        raise ValueError(f"late_fraction must be in (0, 1], got {late_fraction}")
+    return t, eps
+
+
+def _check_fraction(name: str, value: float, low_open: bool) -> None:
+    ok = (0 < value <= 1) if low_open else (0 <= value < 1)
+    if not ok:
+        raise ValueError(f"{name} must be in {'(0, 1]' if low_open else '[0, 1)'}, got {value}")
+
+
+def _after_skip(t, eps, skip_fraction: float, needed: int):
+    """The samples of index i > skip·N with ε > 0 and t > 0 (finite), and the rule."""
+    t, eps = _series(t, eps)
+    _check_fraction("skip_fraction", skip_fraction, low_open=False)
+    index = np.arange(t.size)
+    keep = (index > skip_fraction * t.size) & np.isfinite(t) & np.isfinite(eps)
+    keep &= (t > 0) & (eps > 0)
+    rule = f"records i > {skip_fraction:g}·N (N = {t.size}) with ε > 0, t > 0"
+    return _enough(t[keep], eps[keep], needed, rule)
+
+
+def _late(t, eps, late_fraction: float, needed: int):
+    """The samples with t ≥ (1 − late)·t_max and t > 0 (finite), and the rule."""
+    t, eps = _series(t, eps)
+    _check_fraction("late_fraction", late_fraction, low_open=True)
     ok = np.isfinite(t) & np.isfinite(eps) & (t > 0)
-    t, eps = t[ok], eps[ok]
-    keep = t >= t.max() * (1 - late_fraction) if len(t) else ok[:0]
-    if keep.sum() < 4:
-        raise ValueError(
-            f"an Andrade fit needs at least 4 late-time samples with t > 0, got {keep.sum()}"
-        )
-    return t[keep], eps[keep]
+    t_max = t[ok].max() if ok.any() else 0.0
+    keep = ok & (t >= (1 - late_fraction) * t_max)
+    rule = f"t ≥ (1 − {late_fraction:g})·t_max (t_max = {t_max:g} s), t > 0"
+    return _enough(t[keep], eps[keep], needed, rule)
 
 
-def fit(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> AndradeFit:
-    """Fit ε₀, k and m to the samples with t ≥ (1 − late_fraction)·t_max.
+def _enough(t, eps, needed: int, rule: str):
+    if t.size < needed:
+        raise ValueError(f"this Andrade fit needs at least {needed} samples in its window ({rule}),"
+                         f" got {t.size}")  # fmt: skip
+    return t, eps, rule
+
+
+def _student(confidence: float, dof: int) -> float:
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence}")
+    return float(stats.t.ppf(0.5 + confidence / 2, dof))
+
+
+def _span_warning(t: np.ndarray) -> list[str]:
+    decades = np.log10(t.max() / t.min())
+    if decades < 1:
+        return [f"the window spans {decades:.3g} decade(s) of t (< 1): the exponent is poorly "
+                "constrained"]  # fmt: skip
+    return []
+
+
+def _result(name, t, eps, k, m, eps0, k_bounds, m_bounds, confidence, rule, notes) -> AndradeFit:
+    for note in notes:
+        warnings.warn(f"Andrade {name}: {note}", AndradeWarning, stacklevel=3)
+    law = eps0 + k * t**m
+    return AndradeFit(
+        name=name,
+        k=float(k),
+        m=float(m),
+        eps0=float(eps0),
+        k_low=float(k_bounds[0]),
+        k_high=float(k_bounds[1]),
+        m_low=float(m_bounds[0]),
+        m_high=float(m_bounds[1]),
+        confidence=confidence,
+        residual_rms=float(np.sqrt(np.mean((law - eps) ** 2))),
+        window=rule,
+        t_start=float(t.min()),
+        t_end=float(t.max()),
+        points=int(t.size),
+        warnings=tuple(notes),
+    )
+
+
+def paper(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> AndradeFit:
+    """The paper's estimator: m = 1/3 and log k = mean(log ε − ⅓ log t) after the first
+    ``skip_fraction`` of the records.
 
     Parameters
     ----------
-    t : (T,) float, s
-    eps : (T,) float, 1
-    late_fraction : part of the time span, counted from the end, used in the fit.
-    confidence : level of the interval on m.
+    t : (N,) float, s
+    eps : (N,) float, 1
+    skip_fraction : part of the records, counted from the start, left out (index i ≤ skip·N).
+    confidence : level of the Student-t interval on log k (the mean).
     """
-    t, eps = _late(t, eps, late_fraction)
+    t, eps, rule = _after_skip(t, eps, skip_fraction, needed=2)
+    log_k = np.log(eps) - np.log(t) / 3
+    mean = log_k.mean()
+    half = _student(confidence, log_k.size - 1) * log_k.std(ddof=1) / np.sqrt(log_k.size)
+    k_bounds = np.exp([mean - half, mean + half])
+    return _result(
+        "paper", t, eps, np.exp(mean), 1 / 3, 0.0, k_bounds, (1 / 3, 1 / 3), confidence, rule, []
+    )
+
+
+def loglog(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> AndradeFit:
+    """Least-squares slope m and intercept log k of log ε against log t after the first
+    ``skip_fraction`` of the records (the paper's window by default); warns when the window
+    spans less than a decade.
+
+    Parameters are those of :func:`paper`; ``confidence`` is the level of the Student-t
+    intervals on the slope m and the intercept log k.
+    """
+    t, eps, rule = _after_skip(t, eps, skip_fraction, needed=3)
+    line = stats.linregress(np.log(t), np.log(eps))
+    q = _student(confidence, t.size - 2)
+    m_bounds = (line.slope - q * line.stderr, line.slope + q * line.stderr)
+    k_bounds = np.exp([line.intercept - q * line.intercept_stderr,
+                       line.intercept + q * line.intercept_stderr])  # fmt: skip
+    return _result(
+        "loglog", t, eps, np.exp(line.intercept), line.slope, 0.0, k_bounds, m_bounds,
+        confidence, rule, _span_warning(t),
+    )  # fmt: skip
+
+
+def _sandwich(tau: np.ndarray, residual: np.ndarray, kk: float, m: float) -> np.ndarray:
+    """Covariance of (ε₀, kk, m) of ε₀ + kk·τ^m robust to a noise that grows with ε
+    (White's sandwich with the n/(n − 3) correction, HC1); inf if the Jacobian is singular."""
+    power = tau**m
+    jac = np.column_stack([np.ones_like(tau), power, kk * power * np.log(tau)])
+    try:
+        bread = np.linalg.inv(jac.T @ jac)
+    except np.linalg.LinAlgError:
+        return np.full((3, 3), np.inf)
+    meat = (jac.T * residual**2) @ jac
+    return bread @ meat @ bread * tau.size / max(tau.size - 3, 1)
+
+
+def free(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> AndradeFit:
+    """ε₀, k and m of ε = ε₀ + k·t^m, 0 < m ≤ 1, fitted to the samples with
+    t ≥ (1 − late_fraction)·t_max.
+
+    Parameters
+    ----------
+    t : (N,) float, s
+    eps : (N,) float, 1
+    late_fraction : part of the time span [0, t_max], counted from the end, used in the fit.
+    confidence : level of the intervals on m and k (Student t on the sandwich covariance).
+    """
+    t, eps, rule = _late(t, eps, late_fraction, needed=4)
     scale = t.max()
     tau = t / scale
 
     def model(x, e0, kk, m):
         return e0 + kk * x**m
 
-    guess = fit_fixed(t, eps, late_fraction=1.0)
-    p0 = (guess.eps0, guess.k * scale ** (1 / 3), 1 / 3)
-    popt, pcov = optimize.curve_fit(model, tau, eps, p0=p0, maxfev=20000)
-    e0, kk, m = popt
-    dof = max(len(t) - 3, 1)
-    half = stats.t.ppf(0.5 + confidence / 2, dof) * np.sqrt(pcov[2, 2])
+    design = np.column_stack([np.ones_like(tau), tau ** (1 / 3)])
+    (e0_guess, kk_guess), *_ = np.linalg.lstsq(design, eps, rcond=None)
+    with warnings.catch_warnings():  # curve_fit's own covariance is not used
+        warnings.simplefilter("ignore", optimize.OptimizeWarning)
+        (e0, kk, m), _ = optimize.curve_fit(
+            model, tau, eps, p0=(e0_guess, kk_guess, 1 / 3),
+            bounds=([-np.inf, -np.inf, M_MIN], [np.inf, np.inf, 1.0]), x_scale="jac",
+            max_nfev=20000,
+        )  # fmt: skip
+    cov = _sandwich(tau, eps - model(tau, e0, kk, m), kk, m)
+    q = _student(confidence, max(t.size - 3, 1))
     k = kk / scale**m
     # delta method: k = kk·scale^(−m) depends on m too
     grad = np.array([0.0, 1.0, -kk * np.log(scale)]) / scale**m
-    k_stderr = np.sqrt(grad @ pcov @ grad) if np.isfinite(pcov).all() else np.nan
-    rms = float(np.sqrt(np.mean((model(tau, *popt) - eps) ** 2)))
-    return AndradeFit(
-        float(e0),
-        float(k),
-        float(m),
-        float(m - half),
-        float(m + half),
-        float(k_stderr),
-        rms,
-        len(t),
-        float(t.min()),
-    )
-
-
-def fit_fixed(t, eps, m: float = 1 / 3, late_fraction: float = 0.5) -> AndradeFit:
-    """The paper's fixed-slope variant: ε₀ and k by linear least squares with m given."""
-    t, eps = _late(t, eps, late_fraction)
-    design = np.column_stack([np.ones_like(t), t**m])
-    coef, *_ = np.linalg.lstsq(design, eps, rcond=None)
-    residual = design @ coef - eps
-    dof = max(len(t) - 2, 1)
-    cov = np.linalg.inv(design.T @ design) * (residual @ residual) / dof
-    rms = float(np.sqrt(np.mean(residual**2)))
-    return AndradeFit(
-        float(coef[0]),
-        float(coef[1]),
-        m,
-        m,
-        m,
-        float(np.sqrt(cov[1, 1])),
-        rms,
-        len(t),
-        float(t.min()),
-    )
+    finite = bool(np.isfinite(cov).all())
+    m_half = q * np.sqrt(cov[2, 2]) if finite else np.inf
+    k_half = q * np.sqrt(grad @ cov @ grad) if finite else np.inf
+    notes = _span_warning(t)
+    if not finite:
+        notes.append("the parameter covariance is not finite: no interval")
+    if m <= M_MIN * (1 + 1e-6) or m >= 1 - 1e-9:
+        notes.append(f"m = {m:.3g} ends on a bound of 0 < m ≤ 1")
+    for symbol, value, half in (("m", m, m_half), ("k", k, k_half)):
+        if finite and 2 * half > abs(value):
+            notes.append(f"the {confidence:.0%} interval on {symbol} ({2 * half:.3g}) is wider "
+                         f"than {symbol} = {value:.3g}")  # fmt: skip
+    return _result(
+        "free", t, eps, k, m, e0, (k - k_half, k + k_half), (m - m_half, m + m_half),
+        confidence, rule, notes,
+    )  # fmt: skip

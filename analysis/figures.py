@@ -378,27 +378,33 @@ def _save(fig, out: str | Path, rect=(0, 0, 1, 1)) -> Path:
 
 
 def creep(run: xr.Dataset, fits: dict, out: str | Path) -> Path:
-    """Vertical strain against time in log-log with the fitted Andrade laws (left) and the
-    grain, solute and total quantities normalised by the initial total (right)."""
+    """Vertical strain against time in log-log with the three Andrade laws of
+    :mod:`analysis.andrade` on their windows, values in the legend (left), and the grain,
+    solute and total quantities normalised by the initial total (right).
+
+    ``fits`` maps ``paper``, ``loglog`` and ``free`` to :class:`~analysis.andrade.AndradeFit`
+    fields as a dict (the JSON of ``python -m analysis andrade``)."""
     fig = Figure(figsize=(10, 4))
     left, right = fig.subplots(1, 2)
     t, eps = run["time"].values, run["vertical_strain"].values
     ok = (t > 0) & (eps > 0)
-    left.loglog(t[ok], eps[ok], "o", ms=3, label="run")
-    for key, style in (("free", "-"), ("fixed_one_third", "--")):
+    left.loglog(t[ok], eps[ok], "o", ms=3, color="0.6", label="run")
+    laws = (("paper", "k·t^(1/3)", "--"), ("loglog", "k·t^m", "-"), ("free", "ε₀ + k·t^m", ":"))
+    for key, law_text, style in laws:
         f = fits[key]
-        tt = np.geomspace(f["t_start"], t[ok].max(), 50)
+        tt = np.geomspace(f["t_start"], f["t_end"], 50)
         law = f["eps0"] + f["k"] * tt ** f["m"]
-        text = (
-            f"m = {f['m']:.3f} [{f['m_low']:.2f}, {f['m_high']:.2f}]"
-            if key == "free"
-            else "m = 1/3"
-        )
-        left.loglog(tt, law, style, label=f"ε₀ + k t^m, {text}")
+        values = f"k = {f['k']:.3g} s^-{f['m']:.3g}"
+        if key != "paper":
+            values = f"m = {f['m']:.3f} [{f['m_low']:.3f}, {f['m_high']:.3f}], {values}"
+        if key == "free":
+            values += f", ε₀ = {f['eps0']:.2g}" + (" (warnings)" if f["warnings"] else "")
+        text = f"{key}, {law_text}: {values}"
+        left.loglog(tt[law > 0], law[law > 0], style, lw=2, label=textwrap.fill(text, 60))
     left.set_xlabel(label(run["time"]))
     left.set_ylabel(label(run["vertical_strain"]))
-    left.legend(fontsize="small")
-    left.set_title("Andrade fit on the late part")
+    left.legend(fontsize="x-small", loc="upper left")  # creep curves rise to the right
+    left.set_title("Andrade laws on their windows")
     total0 = float(run["mass_total"].values[0])
     for name in ("eta_integral", "solute_integral", "mass_total"):
         right.plot(t, run[name].values / total0, label=run[name].attrs.get("long_name", name))

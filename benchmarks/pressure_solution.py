@@ -1,9 +1,10 @@
 """Pressure solution (paper §4): Andrade exponent, mass drift, cost per iteration.
 
 Runs the case ``pressure_solution_two_grains`` (profile ``paper`` by default: Table 2, 8 nodes
-per w_slope) in-process and prints one JSON object per line: the Andrade exponent m fitted
-to ε(t) = ε₀ + k·t^m on the late half of the run with its 95 % interval, the fixed-slope
-(m = 1/3) fit's residual beside the free fit's, the relative drift of Σ∫η + ∫c over the run,
+per w_slope) in-process and prints one JSON object per line: the Andrade exponent m of the
+``free`` estimator (ε₀ + k·t^m, 0 < m ≤ 1, on the late half of the run) with its 95 %
+interval, the residual of the paper's estimator (m = 1/3, no ε₀, after the first 20 % of the
+records) beside the free fit's, the relative drift of Σ∫η + ∫c over the run,
 the fraction of iterations whose strain decreased, and the wall seconds per iteration.
 Then the 30-grain case ``pressure_solution_multigrain`` (profile ``paper``: Table 3, 50
 iterations): its seconds per iteration, relative mass drift, final strain and the same
@@ -71,8 +72,8 @@ def report_multigrain(profile: str, iterations: int) -> None:
     _emit("psmg_strain_decreasing_fraction", float(np.mean(np.diff(eps) < 0)), "1")
     _emit("psmg_phase_variables_max", int(max(r["phase_variables"] for r in records)), "1")
     _emit("psmg_dem_not_converged", int(sum(1 - r["converged"] for r in records)), "1")
-    free = andrade.fit(t, eps, late_fraction=LATE_FRACTION)
-    fixed = andrade.fit_fixed(t, eps, late_fraction=LATE_FRACTION)
+    free = andrade.free(t, eps, late_fraction=LATE_FRACTION)
+    fixed = andrade.paper(t, eps)
     _emit("psmg_andrade_m", free.m, "1")
     _emit("psmg_andrade_m_ci95_low", free.m_low, "1")
     _emit("psmg_andrade_m_ci95_high", free.m_high, "1")
@@ -81,7 +82,7 @@ def report_multigrain(profile: str, iterations: int) -> None:
 
 
 def plot(path: Path, t: np.ndarray, eps: np.ndarray, fitted: andrade.AndradeFit) -> None:
-    """Log-log strain against time, with the free and the m = 1/3 fits on the late part."""
+    """Log-log strain against time, with the free and the paper's fits on their windows."""
     fig = Figure(figsize=(5, 4), layout="constrained")
     ax = fig.add_subplot()
     ok = (t > 0) & (eps > 0)
@@ -90,8 +91,9 @@ def plot(path: Path, t: np.ndarray, eps: np.ndarray, fitted: andrade.AndradeFit)
     ax.loglog(
         late, fitted.eps0 + fitted.k * late**fitted.m, "-", label=f"fit m = {fitted.m:.3f}"
     )
-    fixed = andrade.fit_fixed(t, eps, late_fraction=LATE_FRACTION)
-    ax.loglog(late, fixed.eps0 + fixed.k * late ** (1 / 3), "--", label="m = 1/3")
+    fixed = andrade.paper(t, eps)
+    window = t[t >= fixed.t_start]
+    ax.loglog(window, fixed.k * window ** (1 / 3), "--", label="paper, m = 1/3")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("vertical strain")
     ax.legend()
@@ -115,8 +117,8 @@ def main() -> None:
     eps = np.array([r["vertical_strain"] for r in records])
     total = np.array([r["mass_total"] for r in records])
 
-    free = andrade.fit(t, eps, late_fraction=LATE_FRACTION)
-    fixed = andrade.fit_fixed(t, eps, late_fraction=LATE_FRACTION)
+    free = andrade.free(t, eps, late_fraction=LATE_FRACTION)
+    fixed = andrade.paper(t, eps)
     _emit("ps2g_andrade_m", free.m, "1")
     _emit("ps2g_andrade_m_ci95_low", free.m_low, "1")
     _emit("ps2g_andrade_m_ci95_high", free.m_high, "1")
