@@ -68,7 +68,7 @@ FIGURES = {
     ),
     "noise": lambda path, s, out: figures.noise(
         xr.load_dataset(path), s["variables"], s["x"], out, s.get("late", 0.5),
-        s.get("statistic", "iqr"), s.get("log", False),
+        s.get("statistic", "iqr"), s.get("log", False), s.get("by", []),
     ),
     "trace": lambda path, s, out: figures.trace(
         xr.load_dataset(path), s["variables"], s["x"], s["hue"], out, s.get("run")

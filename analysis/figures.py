@@ -255,16 +255,21 @@ def noise(
     late: float = 0.5,
     statistic: str = "iqr",
     log: bool = False,
+    by: Sequence[str] = (),
 ) -> Path:
     """Per variable: the ``statistic`` (Q3 − Q1 or median) of each run's late series for each
-    value of the series ``x``, mean and inter-quartile band over runs."""
+    value of the series ``x``, mean and inter-quartile band over runs, one colour per group
+    of the run-sheet columns ``by``."""
     fig = Figure(figsize=(5 * len(variables), 4))
     axes = fig.subplots(1, len(variables), squeeze=False)[0]
     for ax, var in zip(axes, variables, strict=True):
         da = stats.noise(gathered, var, x, late, statistic)
         da = da.isel(run=np.nonzero(np.isfinite(da.values).any(axis=1))[0])
-        _band(ax, da[x].values, da, f"{len(da.run)} runs")
-        ax.plot(da[x].values, da.mean("run"), "o", color="C0", ms=3)
+        for k, (text, members) in enumerate(_groups(da.to_dataset(name=var), by)):
+            group = da.isel(run=members)
+            colour = f"C{k}"
+            _band(ax, da[x].values, group, f"{text} ({len(members)} runs)", colour)
+            ax.plot(da[x].values, group.mean("run"), "o", color=colour, ms=3)
         what = "Q3 − Q1" if statistic == "iqr" else "median"
         ax.set_ylabel(f"{what} of {var} [{gathered[var].attrs.get('units', '')}]")
         ax.set_xlabel(label(gathered[x], x))

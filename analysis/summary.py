@@ -8,7 +8,8 @@ A summary spec (``summary:`` of a campaign.yaml) has a ``kind``:
 ``convergence``
     for each recorded quartile prefix, the median and Q1–Q3 against the series ``x`` per
     ``hue`` value and the smallest ``x`` from which max(|Q1|, |Q3|) ≤ ``tolerance``; for each
-    ``noise`` variable, the mean over runs of its late Q3 − Q1 and median against ``x``.
+    ``noise`` variable, the mean over runs of its late Q3 − Q1 and median against ``x``
+    (per group of the run-sheet columns ``by``, if given).
 ``table``
     :func:`analysis.stats.at`: ``variable`` at the ``at`` values of ``axis`` per group of
     ``by``, mean and Student-t ``confidence`` interval over runs, and with ``difference`` the
@@ -89,20 +90,31 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
             lines.append(f"{prefix}, {hue} = {h:g}: |Q1|, |Q3| ≤ {tol:g} from {x} = "
                          f"{'never' if first is None else f'{first:g}'}")  # fmt: skip
         out["quartiles"][prefix] = per_hue
+    by = spec.get("by", [])
     for var in spec.get("noise", []):
-        iqr = stats.noise(gathered, var, x, spec.get("late", 0.5), "iqr")
-        med = stats.noise(gathered, var, x, spec.get("late", 0.5), "median")
-        mean_iqr = iqr.mean("run", skipna=True).values
-        out["noise"][var] = {
-            x: iqr[x].values.tolist(),
-            "iqr_mean": mean_iqr.tolist(),
-            "median_mean": med.mean("run", skipna=True).values.tolist(),
-            "runs": int(np.isfinite(iqr.values).any(axis=1).sum()),
-        }
-        ratio = mean_iqr[-1] / mean_iqr[0] if mean_iqr[0] > 0 else np.nan
-        xs = iqr[x].values
-        lines.append(f"late Q3 − Q1 of {var}: {mean_iqr[0]:.3g} at {x} = {xs[0]:g}, "
-                     f"{mean_iqr[-1]:.3g} at {xs[-1]:g} (ratio {ratio:.2g})")  # fmt: skip
+        iqr_all = stats.noise(gathered, var, x, spec.get("late", 0.5), "iqr")
+        med_all = stats.noise(gathered, var, x, spec.get("late", 0.5), "median")
+        runs = np.nonzero(np.isfinite(iqr_all.values).any(axis=1))[0]
+        iqr_all, med_all = iqr_all.isel(run=runs), med_all.isel(run=runs)
+        keys = list(zip(*(iqr_all[b].values.tolist() for b in by), strict=True)) or [()] * len(runs)
+        groups = {}
+        for key in sorted(set(keys), key=str):
+            members = [r for r, other in enumerate(keys) if other == key]
+            iqr, med = iqr_all.isel(run=members), med_all.isel(run=members)
+            mean_iqr = iqr.mean("run", skipna=True).values
+            text = ", ".join(f"{b}={v}" for b, v in zip(by, key, strict=True))
+            groups[text or "all runs"] = {
+                x: iqr[x].values.tolist(),
+                "iqr_mean": mean_iqr.tolist(),
+                "median_mean": med.mean("run", skipna=True).values.tolist(),
+                "runs": len(members),
+            }
+            ratio = mean_iqr[-1] / mean_iqr[0] if mean_iqr[0] > 0 else np.nan
+            xs = iqr[x].values
+            lines.append(f"late Q3 − Q1 of {var}{f' ({text})' if text else ''}: "
+                         f"{mean_iqr[0]:.3g} at {x} = {xs[0]:g}, "
+                         f"{mean_iqr[-1]:.3g} at {xs[-1]:g} (ratio {ratio:.2g})")  # fmt: skip
+        out["noise"][var] = groups if by else groups["all runs"]
     out["conclusion"] = "; ".join(lines)
     return _plain(out)
 

@@ -97,7 +97,7 @@ properties:
       noise: {type: array, items: {type: string}}
       late: {type: number, exclusiveMinimum: 0, maximum: 1}
       at: {type: array, items: {type: number}, minItems: 1, description: table, the axis values}
-      by: {type: array, items: {type: string}, description: table, run-sheet columns of a group}
+      by: {type: array, items: {type: string}, description: "table, convergence noise: run-sheet columns of a group"}
       confidence: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
       difference:
         type: object

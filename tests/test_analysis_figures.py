@@ -18,7 +18,7 @@ SPECS = {
                 "dashed": {"column": "dissolve", "value": False}, "step": 0.05},
     "spread": {"variable": "k0", "parameter": "grains", "step": 0.05, "tolerance": 0.05},
     "quartiles": {"variables": ["overlap_error_gg"], "x": "n_vertices", "hue": "overlap_true"},
-    "noise": {"variables": ["kinetic_energy"], "x": "n_vertices", "log": True},
+    "noise": {"variables": ["kinetic_energy"], "x": "n_vertices", "log": True, "by": ["grains"]},
     "trace": {"variables": ["kinetic_energy"], "x": "dem_time", "hue": "n_vertices"},
 }
 
@@ -75,6 +75,12 @@ def test_summary_writes_json_and_html(gathered, tmp_path):
     iqr = result["noise"]["kinetic_energy"]["iqr_mean"]
     assert iqr[1] < iqr[0]
     assert result["conclusion"] in out_html.read_text()
+    spec["by"] = ["grains"]  # one table per grain count, same curves (2 runs each)
+    assert main(["summary", json.dumps(spec), str(gathered), str(out_json), str(out_html)]) == 0
+    groups = json.loads(out_json.read_text())["noise"]["kinetic_energy"]
+    assert sorted(groups) == ["grains=100", "grains=50"]
+    assert [g["runs"] for g in groups.values()] == [2, 2]
+    assert groups["grains=50"]["iqr_mean"] == pytest.approx(iqr, rel=1e-12)
 
 
 def test_table_summary_writes_html_tables(gathered, tmp_path):

@@ -3,10 +3,14 @@ description: >
   narrow phase estimates between inscribed n-gons (n = 10 ... 60), grain-grain and grain-wall,
   true overlaps 5-20 % of R, 100 random rotations. study sample: a loaded disk sample
   discretised into 20, 30, 40 and 60-gons and loaded again (frictionless, as the sample
-  generator's loadings), k0 and kinetic energy recorded along each loading.
+  generator's loadings), k0 and kinetic energy recorded along each loading. Both studies
+  use the plain common plane of the paper (smoothing lengths 0); the sample study also runs
+  with pfdem's smoothing (contact 5e-4, overlap 0.25, the DEM defaults) on the same seeds.
 case: discretisation
 columns:
   study: case_params.study
+  contact_smoothing: dem.contact_smoothing
+  overlap_smoothing: dem.overlap_smoothing
   seed: run.seed
 profiles:
   quick:
@@ -45,17 +49,19 @@ figures:
     hue: n_vertices
   - name: k0_noise
     kind: noise
-    caption: Noise of the loading (paper figure "Trackers Sample Discretization Stat") - Q3 - Q1 of k0 and of the kinetic energy over the second half of each loading against the number of vertices n, mean and inter-quartile band over the sample runs.
+    caption: Noise of the loading (paper figure "Trackers Sample Discretization Stat") - Q3 - Q1 of k0 and of the kinetic energy over the second half of each loading against the number of vertices n, mean and inter-quartile band over the sample runs, one colour per smoothing (0 and 0 is the paper's plain common plane).
     variables: [k0, kinetic_energy]
     x: n_vertices
+    by: [contact_smoothing, overlap_smoothing]
     late: 0.5
     statistic: iqr
     log: true
   - name: kinetic_energy
     kind: noise
-    caption: Agitation left at the end of the loading - median over the second half of each loading of the kinetic energy and of k0 against the number of vertices n, mean and inter-quartile band over the sample runs.
+    caption: Agitation left at the end of the loading - median over the second half of each loading of the kinetic energy and of k0 against the number of vertices n, mean and inter-quartile band over the sample runs, one colour per smoothing.
     variables: [kinetic_energy, k0]
     x: n_vertices
+    by: [contact_smoothing, overlap_smoothing]
     late: 0.5
     statistic: median
 summary:
@@ -64,6 +70,7 @@ summary:
   hue: overlap_true
   quartiles: [overlap_error_gg, overlap_error_gw]
   noise: [k0, kinetic_energy]
+  by: [contact_smoothing, overlap_smoothing]
   late: 0.5
   tolerance: 0.05
 pictures: false

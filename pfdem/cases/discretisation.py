@@ -43,6 +43,10 @@ from pfdem.state import UNDISSOLVABLE, Contacts, Grains, Walls
 
 SPACING = 5.0  # distance between neighbouring test set-ups / R: they never touch
 
+DEFAULTS = {"dem.contact_smoothing": 0.0, "dem.overlap_smoothing": 0.0}
+"""Appendix A measures the plain common plane: both smoothing lengths (a pfdem addition)
+are 0 here; the ``discretisation`` campaign runs the smoothed variant beside it."""
+
 
 @dataclass(frozen=True, slots=True)
 class Params:
