@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from conftest import assert_same_records, iterate, kill_and_resume, pfdem
@@ -46,6 +48,24 @@ def test_strain_grows_monotonically_and_mass_is_conserved(short_run):
     drift = np.max(np.abs(total - total[0])) / total[0]
     assert drift <= 1e-8, drift
     assert records[-1]["solute_integral"] > 0  # the contact dissolved into solute
+
+
+def test_without_move_out_the_solute_stays_where_it_was(short_run):
+    """move_out: false (the original's two-grain code): no solute is moved; in the first
+    iteration that moves solute with the default, η and the strain are the same bit for bit
+    and only the solute differs (it stays on the nodes the grains came to cover)."""
+    config, states = short_run
+    original = dataclasses.replace(
+        config, case_params=dataclasses.replace(config.case_params, move_out=False)
+    )
+    kept = iterate(ps, original, 8)
+    assert all(ps.record(s)["solute_moved"] == 0.0 for s in kept)
+    moved = [ps.record(s)["solute_moved"] for s in states]
+    assert max(moved) > 0.0
+    first = next(k for k, m in enumerate(moved) if m > 0.0)
+    assert ps.record(kept[first])["vertical_strain"] == ps.record(states[first])["vertical_strain"]
+    assert np.array_equal(kept[first].fields.eta, states[first].fields.eta)
+    assert not np.array_equal(kept[first].fields.c, states[first].fields.c)
 
 
 def test_moved_fields_hold_the_imposed_overlap(short_run):

@@ -1,12 +1,16 @@
 description: >
   Pressure solution between two grains (paper section 4, Table 2): dissolution at the contact,
   solute diffusion, precipitation on the free surfaces, Andrade creep; with a sweep over the
-  imposed overlap, the chemical coefficient chi and the solute diffusivity kappa_c.
+  imposed overlap, the chemical coefficient chi and the solute diffusivity kappa_c, and the
+  settings of the original code behind the paper's figure (chi 0.2, grains also moved apart,
+  no solute move-out), together and one at a time.
 case: pressure_solution_two_grains
 columns:
   overlap: case_params.overlap
   chi: phasefield.chemical_coefficient
   kappa_c: phasefield.solute_diffusivity
+  separation: case_params.separation
+  move_out: case_params.move_out
 profiles:
   smoke: {case_profile: quick, set: {run.max_iterations: 4}, runtime: 5, mem_mb: 1000}
   quick: {case_profile: quick, set: {run.max_iterations: 40}, runtime: 10, mem_mb: 1500}
@@ -20,7 +24,7 @@ figures:
     variables: [vertical_strain, energy_mechanical_centre, energy_chemical_centre, mass_total]
     axis: time
     step: 1.0
-    by: [overlap, chi, kappa_c]
+    by: [overlap, chi, kappa_c, separation, move_out]
   - name: sphericity
     kind: curves
     caption: >
@@ -28,6 +32,6 @@ figures:
     variables: [sphericity_area, sphericity_diameter, sphericity_circle_ratio, sphericity_perimeter, sphericity_width_length]
     axis: time
     step: 1.0
-    by: [overlap, chi, kappa_c]
+    by: [overlap, chi, kappa_c, separation, move_out]
 andrade: {late: 0.5}
 pictures: true

@@ -7,7 +7,9 @@ is measured, and both grains are translated towards each other by half the lost 
 the contact is held at the imposed δ. The grains' fields follow the translation
 (:func:`pfdem.coupling.dem_to_pf.follow`, ∫η restored), and solute left on nodes that can no
 longer host it is moved out (:func:`pfdem.coupling.solute.move_out`, ∫c conserved), so
-Σ∫η + ∫c is conserved to round-off over the whole run.
+Σ∫η + ∫c is conserved to round-off over the whole run. The original code that made the
+paper's §4 figures ran with χ = 0.2 (Table 2 says 0.5), ``separation`` on and no solute
+move-out in this case (``move_out: false``; it moved solute only in the multigrain case).
 
 One iteration, from the state left by the previous one:
 
@@ -16,7 +18,8 @@ One iteration, from the state left by the previous one:
    nodes, paper thresholds 0.025/0.05/0.075);
 2. extract both η = ½ outlines, measure their overlap δ_m along the line of centres;
 3. move each grain by ±(δ − δ_m)/2 along the line of centres (only when δ_m < δ unless
-   ``separation``), its η with it; move solute out of the nodes the grains now cover;
+   ``separation``), its η with it; move solute out of the nodes the grains now cover
+   (unless ``move_out`` is false);
 4. new κ_c map (appendix E) and E_mec map for the next interval; measures for the record.
 
 Mechanical energy: U = (2/5)·k·δ^{5/2} with the Hertz stiffness k = 4/3·Y*·√R*, R* = R/2,
@@ -120,6 +123,9 @@ class Params:
     )
     calibration_level: float = param(
         0.2, "J/m^3", "peak E_mec of the initial contact, which fixes α (stability level)", gt=0.0
+    )
+    move_out: bool = param(
+        True, "-", "move the solute out of nodes the grains come to cover (false: the original)"
     )
     width_length: WidthLength = param(
         "feret", "-",
@@ -322,7 +328,8 @@ def step(state: State, config: Config) -> State:
     outlines = outlines + np.array([shift, -shift])[:, None, :]
 
     kappa_c, _ = _maps(ws, config, eta, state.alpha, state.elastic_energy)
-    c, moved = pressure.move_solute(ctx, fields.c, kappa_c, ws.mass_image)
+    c, moved = (pressure.move_solute(ctx, fields.c, kappa_c, ws.mass_image) if p.move_out
+                else (fields.c, 0.0))  # fmt: skip
     fields = replace(fields, eta=eta, c=c)
     mech = energy.mechanical_source(eta[0], eta[1], state.elastic_energy, state.alpha, ctx.mass)
 
