@@ -30,7 +30,9 @@ def test_lint():
 
 @pytest.mark.parametrize("profile", PROFILES)
 def test_dry_run_plans_every_campaign(profile):
-    done = snakemake("-n", "--configfile", f"campaigns/{profile}", "--quiet", "rules")  # job table
+    """Every rule is planned, whatever results/ already holds (--forceall: the README's main
+    job may have run in this clone before the tests)."""
+    done = snakemake("-n", "--forceall", "--configfile", f"campaigns/{profile}", "--quiet", "rules")
     assert done.returncode == 0, done.stdout + done.stderr
     assert "simulate" in done.stdout + done.stderr
 
