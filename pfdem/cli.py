@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numba
 import numpy as np
-import yaml
 from tqdm import tqdm
 
 from pfdem import __version__, cases
@@ -151,10 +150,7 @@ def _override(data: dict, assignment: str) -> None:
     path = key.strip().split(".")
     if not sep or len(path) != 2 or not all(path):
         raise cfg.ConfigError(f"--set takes SECTION.KEY=VALUE, got {assignment!r}")
-    try:
-        value = yaml.safe_load(text)
-    except yaml.YAMLError:
-        raise cfg.ConfigError(f"--set {key}: {text!r} is not a YAML value") from None
+    value = cfg.safe_load(text, f"--set {key}: {text!r}")
     data.setdefault(path[0], {})[path[1]] = value
 
 
@@ -191,7 +187,7 @@ def cmd_defaults(args) -> int:
 
 def _preparation(run) -> list[str]:
     """The sample's preparation and what it left (the iteration-0 record), if it has one."""
-    params = (yaml.safe_load(run.attrs.get("config", "")) or {}).get("case_params") or {}
+    params = (cfg.safe_load(run.attrs.get("config", "")) or {}).get("case_params") or {}
     if "preparation" not in params:
         return []
     first = {n: float(run[n][0]) for n in ("k0", "compacity", "coordination")

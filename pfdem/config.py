@@ -23,6 +23,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import re
 import types
 import typing
 from collections.abc import Callable, Mapping
@@ -246,7 +247,10 @@ class PhaseFieldParams:
 class RunParams:
     """Reproducibility, stopping and recording."""
 
-    seed: int = param(0, "1", "seed of every random draw of the run", ge=0)
+    seed: int = param(
+        0, "1", "seed of every random draw of the run (stored as a 64-bit integer)", ge=0,
+        le=2**63 - 1,
+    )  # fmt: skip
     max_iterations: int = param(100, "1", "cap on the number of iterations", ge=1)
     snapshot_every: int = param(
         1, "1", "record grain outlines and contacts every this many iterations", ge=1
@@ -402,17 +406,91 @@ def from_mapping(data: Any, case_params_type: Callable[[str], type]) -> Config:
     return Config(case=case, case_params=case_params, **sections)
 
 
-def loads(text: str, case_params_type: Callable[[str], type]) -> Config:
-    """Parse YAML text (``yaml.safe_load``) into a validated :class:`Config`."""
+MAX_DEPTH = 20
+"""Deepest nesting of lists and mappings a config may hold (a config needs three)."""
+MAX_ALIASES = 20
+"""Most alias references (``*name``) a config may hold. Bounds what an alias chain expands
+to (at most about 3^(20/3) ≈ 1 500 copies) so that no "billion laughs" value reaches
+validation or an error message."""
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """``yaml.SafeLoader`` that refuses what would silently change a config: a key given
+    twice, integers YAML 1.1 reads in another base (``010`` is 8, ``0x10`` is 16) or as
+    sexagesimal (``1:30`` is 90), the 1.1 booleans other than true/false (``yes``, ``off``),
+    and documents deeper than :data:`MAX_DEPTH` or with more than :data:`MAX_ALIASES`
+    aliases."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self._depth, self._aliases = 0, 0
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent):
+            self._aliases += 1
+            if self._aliases > MAX_ALIASES:
+                raise yaml.composer.ComposerError(
+                    None, None, f"more than {MAX_ALIASES} aliases", self.peek_event().start_mark
+                )
+        self._depth += 1
+        if self._depth > MAX_DEPTH:
+            raise yaml.composer.ComposerError(
+                None, None, f"nested deeper than {MAX_DEPTH} levels", self.peek_event().start_mark
+            )
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r} (first given at line {seen[key] + 1})",
+                    key_node.start_mark,
+                )  # fmt: skip
+            seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep)
+
+    def construct_yaml_int(self, node):
+        text = str(node.value).replace("_", "")
+        if not _DECIMAL.fullmatch(text) or "_" in str(node.value):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{node.value!r} is an integer in another notation in YAML 1.1; "
+                "write it in plain decimal, or quote it for a string", node.start_mark,
+            )  # fmt: skip
+        return super().construct_yaml_int(node)
+
+    def construct_yaml_bool(self, node):
+        if str(node.value).lower() not in ("true", "false"):
+            raise yaml.constructor.ConstructorError(
+                None, None, f"{node.value!r} is a boolean in YAML 1.1; write true or false, or "
+                "quote it for a string", node.start_mark,
+            )  # fmt: skip
+        return super().construct_yaml_bool(node)
+
+
+_DECIMAL = re.compile(r"[-+]?(0|[1-9][0-9]*)")
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _StrictLoader.construct_yaml_int)
+_StrictLoader.add_constructor("tag:yaml.org,2002:bool", _StrictLoader.construct_yaml_bool)
+
+
+def safe_load(text: str, what: str = "the config") -> Any:
+    """YAML text to Python data with :class:`_StrictLoader`; a one-line ConfigError naming
+    the line and column otherwise."""
     try:
-        data = yaml.safe_load(text)
+        return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 (a SafeLoader)
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ConfigError(
-            f"the config is not valid YAML{at}: {getattr(err, 'problem', err)}"
-        ) from None
-    return from_mapping(data, case_params_type)
+        raise ConfigError(f"{what} is not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+
+
+def loads(text: str, case_params_type: Callable[[str], type]) -> Config:
+    """Parse YAML text (:func:`safe_load`, strict) into a validated :class:`Config`."""
+    return from_mapping(safe_load(text), case_params_type)
 
 
 # --------------------------------------------------------------------------------------------

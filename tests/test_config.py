@@ -76,6 +76,17 @@ def test_yaml_11_exponent_without_dot_is_read_as_number():
         ("case: nope", "unknown case 'nope'; available:"),
         ("material: {}", "missing key 'case'"),
         ("case: disk_dissolution\nmaterial: {density: [1", "not valid YAML at line"),
+        # strict YAML: what YAML 1.1 would silently read otherwise
+        ("case: disk_dissolution\nrun: {seed: 1}\nrun: {seed: 2}",
+         "line 3, column 1: duplicate key 'run' (first given at line 2)"),
+        ("case: disk_dissolution\ncase: oedometer_acid", "duplicate key 'case' (first given at line 1)"),
+        ("case: disk_dissolution\nrun: {seed: 010}", "'010' is an integer in another notation"),
+        ("case: disk_dissolution\nrun: {seed: 0x10}", "'0x10' is an integer in another notation"),
+        ("case: disk_dissolution\nrun: {seed: 1:30}", "'1:30' is an integer in another notation"),
+        ("case: disk_dissolution\ncase_params: {dissolve: off}", "'off' is a boolean in YAML 1.1"),
+        ("case: disk_dissolution\nrun: {seed: 18446744073709551616}",
+         "run.seed = 18446744073709551616 is out of range; allowed: value >= 0 and value <= 9223"),
+        ("case: " + "[" * 2000 + "]" * 2000, "nested deeper than 20 levels"),
     ],
 )
 def test_bad_input_gives_one_line_error_naming_the_key(text, expected):
@@ -84,6 +95,23 @@ def test_bad_input_gives_one_line_error_naming_the_key(text, expected):
     message = str(err.value)
     assert expected in message
     assert "\n" not in message
+
+
+def test_alias_bombs_are_refused_before_they_expand():
+    """A "billion laughs" value (9 aliases per level over 9 levels, 9⁹ leaves) is refused
+    at its 21st alias, in milliseconds; a few aliases are fine."""
+    import time
+
+    lines = ["case: disk_dissolution", "x0: &x0 [1, 1, 1, 1, 1, 1, 1, 1, 1]"]
+    lines += [f"x{k}: &x{k} [{', '.join([f'*x{k - 1}'] * 9)}]" for k in range(1, 9)]
+    lines.append("case_params: {radii: *x8}")
+    start = time.perf_counter()
+    with pytest.raises(cfg.ConfigError, match="more than 20 aliases"):
+        load("\n".join(lines))
+    assert time.perf_counter() - start < 1.0
+    few = "case: disk_dissolution\nr: &r [4.2e-4, 3.0e-4]\ncase_params: {radii: *r, fractions: [0.5, 0.5]}"
+    with pytest.raises(cfg.ConfigError, match="unknown key 'r'"):  # parsed, then validated
+        load(few)
 
 
 def test_literal_choices_are_enforced():
