@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 import time
 from pathlib import Path
@@ -103,17 +104,33 @@ def _not_converged(run) -> int:
     return int((run["converged"] == 0).sum()) if "converged" in run else 0
 
 
+def _check_output(run_path: Path, force: bool) -> None:
+    """Refuse, before any work, an output the run could not write or should not replace."""
+    if run_path.is_symlink() and not run_path.exists():
+        raise cfg.ConfigError(f"{run_path} is a dangling symbolic link; name a run file")
+    if run_path.is_dir():
+        raise cfg.ConfigError(f"{run_path} is a directory; name a run file, e.g. {run_path}/run.nc")
+    for parent in run_path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise cfg.ConfigError(f"cannot write {run_path}: {parent} is a file")
+            break
+    if run_path.exists() and not force:
+        raise cfg.ConfigError(
+            f"{run_path} exists; use 'pfdem resume {run_path}' or --force to overwrite it"
+        )
+    run_path.parent.mkdir(parents=True, exist_ok=True)
+    if not os.access(run_path.parent, os.W_OK):
+        raise cfg.ConfigError(f"cannot write {run_path}: {run_path.parent} is not writable")
+
+
 def cmd_run(args) -> int:
     config_path = Path(args.config)
     if not config_path.is_file():
         raise cfg.ConfigError(f"no config file at {config_path}")
     config = load_config(config_path.read_text())
     run_path = Path(args.output)
-    if run_path.exists() and not args.force:
-        raise cfg.ConfigError(
-            f"{run_path} exists; use 'pfdem resume {run_path}' or --force to overwrite it"
-        )
-    run_path.parent.mkdir(parents=True, exist_ok=True)
+    _check_output(run_path, args.force)
     case = cases.get(config.case)
     log.info("building case %s (seed %d): generating and loading the sample", config.case,
              config.run.seed)  # fmt: skip
@@ -185,36 +202,49 @@ def cmd_defaults(args) -> int:
     return 0
 
 
-def _preparation(run) -> list[str]:
+def _preparation(run, config: cfg.Config) -> list[str]:
     """The sample's preparation and what it left (the iteration-0 record), if it has one."""
-    params = (cfg.safe_load(run.attrs.get("config", "")) or {}).get("case_params") or {}
-    if "preparation" not in params:
+    params = config.case_params
+    if not hasattr(params, "preparation"):
         return []
     first = {n: float(run[n][0]) for n in ("k0", "compacity", "coordination")
              if n in run and run[n].size}  # fmt: skip
     built = ", ".join(f"{n} {v:.4g}" for n, v in first.items())
-    control = "" if params.get("dissolve", True) else "   no-dissolution control"
-    return [f"preparation   {params['preparation']} (initial {built}){control}"]
+    control = "" if getattr(params, "dissolve", True) else "   no-dissolution control"
+    return [f"preparation   {params.preparation} (initial {built}){control}"]
 
 
 def cmd_info(args) -> int:
-    run = netcdf.open_run(args.run)
+    with netcdf.inspect_run(args.run) as run:
+        print("\n".join(_info(run, Path(args.run))))
+    return 0
+
+
+def _info(run, path: Path) -> list[str]:
+    """The lines of ``pfdem info`` for a lazily opened run file: only single records and the
+    iteration-long series are read, after checking their length against the stored config."""
+    config = load_config(str(run.attrs["config"]))
+    records = run.sizes.get("iteration", 0)
+    if records > config.run.max_iterations + 1:
+        raise ValueError(
+            f"{path} declares {records} records but its config allows at most "
+            f"{config.run.max_iterations + 1}: not a run file pfdem wrote"
+        )
     lines = [
-        f"run file      {args.run}",
+        f"run file      {path}",
         f"case          {run.attrs.get('case')}   seed {run.attrs.get('seed')}   "
         f"pfdem {run.attrs.get('pfdem_version')}   created {run.attrs.get('created')}",
         f"grains        {run.sizes.get('grain', 0)}",
-        f"iterations    {run.sizes.get('iteration', 0)} recorded"
-        f"   snapshots {run.sizes.get('snapshot', 0)}",
+        f"iterations    {records} recorded   snapshots {run.sizes.get('snapshot', 0)}",
     ]
-    ckpt = checkpoint_path(Path(args.run))
+    ckpt = checkpoint_path(path)
     lines.append(f"checkpoint    {ckpt if ckpt.exists() else 'none'}")
-    lines += _preparation(run)
+    lines += _preparation(run, config)
     if "converged" in run:
         bad = np.flatnonzero(np.asarray(run["converged"]) == 0)
         where = f"; not converged at iterations {bad.tolist()}" if bad.size else ""
         lines.append(
-            f"relaxations   {run.sizes['iteration'] - bad.size} of {run.sizes['iteration']} "
+            f"relaxations   {records - bad.size} of {records} "
             f"converged (iteration 0: the sample build){where}"
         )
     if "unbalanced_force" in run and run["unbalanced_force"].size:
@@ -230,8 +260,7 @@ def cmd_info(args) -> int:
                 f"  {name:<26} {value:.6g} {da.attrs.get('units', '')}   "
                 f"{da.attrs.get('long_name', '')}"
             )
-    print("\n".join(lines))
-    return 0
+    return lines
 
 
 THREADS_HELP = (

@@ -91,3 +91,44 @@ def test_killed_run_resumes_to_identical_records(tmp_path, tiny_config):
     whole, resumed = kill_and_resume(tiny_config, "pfdem.cases.disk_dissolution", 2, tmp_path)
     assert_same_records(whole, resumed)
     assert cli.checkpoint_path(tmp_path / "killed.nc").exists()
+
+
+def test_bad_output_paths_are_refused_before_the_build(tmp_path, tiny_config):
+    """A directory, a path under a file and a dangling symlink as -o: one-line errors before
+    any sample is built."""
+    (tmp_path / "plain").write_text("x")
+    (tmp_path / "link.nc").symlink_to(tmp_path / "missing" / "r.nc")
+    for output, message in (
+        (tmp_path, "is a directory"),
+        (tmp_path / "plain" / "r.nc", "is a file"),
+        (tmp_path / "link.nc", "dangling symbolic link"),
+    ):
+        done = pfdem("run", str(tiny_config), "-o", str(output), "-q", check=False)
+        assert done.returncode == 2 and message in done.stderr, done.stderr
+        assert "building case" not in done.stderr and "Traceback" not in done.stderr
+
+
+def test_info_refuses_foreign_and_oversized_files_without_reading_them(tmp_path, tiny_config):
+    """info on a text file, on a netCDF without pfdem's attributes, and on a crafted 'run
+    file' whose iteration dimension declares 2e9 records (a few KB on disk): one-line errors,
+    nothing of the declared size allocated."""
+    import netCDF4
+
+    text = tmp_path / "notes.nc"
+    text.write_text("not netCDF")
+    foreign = tmp_path / "foreign.nc"
+    with netCDF4.Dataset(foreign, "w") as nc:
+        nc.createDimension("x", 3)
+    crafted = tmp_path / "crafted.nc"
+    with netCDF4.Dataset(crafted, "w") as nc:
+        nc.setncattr("case", "disk_dissolution")
+        nc.setncattr("config", tiny_config.read_text())
+        nc.createDimension("iteration", 2_000_000_000)
+        nc.createVariable("converged", "i1", ("iteration",), fill_value=1)
+    assert crafted.stat().st_size < 100_000
+    for path, message in ((text, "is not a netCDF file pfdem can read"),
+                          (foreign, "is not a pfdem run file"),
+                          (crafted, "declares 2000000000 records but its config allows")):
+        done = pfdem("info", str(path), check=False)
+        assert done.returncode == 2 and message in done.stderr, done.stderr
+        assert "Traceback" not in done.stderr

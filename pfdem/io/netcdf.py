@@ -17,7 +17,8 @@ re-opening the file in append mode and closing it again, so that
 from __future__ import annotations
 
 import datetime as _dt
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 import netCDF4
@@ -155,6 +156,26 @@ def open_run(path: str | Path) -> xr.Dataset:
         raise FileNotFoundError(f"no run file at {path}")
     with xr.open_dataset(path, engine="netcdf4") as ds:
         return ds.load()
+
+
+@contextmanager
+def inspect_run(path: str | Path) -> Iterator[xr.Dataset]:
+    """A run file opened lazily (nothing is read until indexed) for a quick look at a file
+    that may come from anyone; ValueError in one line for a file that is not netCDF or not a
+    pfdem run file (no ``config`` and ``case`` attributes)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no run file at {path}")
+    try:
+        ds = xr.open_dataset(path, engine="netcdf4", cache=False)
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{path} is not a netCDF file pfdem can read ({err})") from None
+    try:
+        if not {"config", "case"} <= set(ds.attrs):
+            raise ValueError(f"{path} is not a pfdem run file (no 'config' and 'case' attributes)")
+        yield ds
+    finally:
+        ds.close()
 
 
 def snapshot_contacts(run: xr.Dataset, snapshot: int) -> xr.Dataset:
