@@ -75,7 +75,12 @@ class DEMParams:
         0.2, "1", "normal restitution coefficient e of a binary collision", gt=0.0, le=1.0
     )
     dt_fraction: float = param(
-        0.125, "1", "time step as a fraction of the critical time step", gt=0.0, le=1.0
+        0.125,
+        "1",
+        "time step as a fraction of the Rayleigh critical time step (at most 0.2: the 20-grain "
+        "quick acid run converges 13 of 13 relaxations at 0.2, 12 at 0.25, 5 at 0.4, 0 at 0.5)",
+        gt=0.0,
+        le=0.2,
     )
     max_steps: int = param(
         2_000_000, "1", "absolute step cap of one relaxation stage (ends it, not converged)", ge=1

@@ -66,6 +66,8 @@ def test_yaml_11_exponent_without_dot_is_read_as_number():
             "dem.restitution = 0.0 is out of range; allowed: value > 0.0 and value <= 1.0",
         ),
         ("case: disk_dissolution\ndem: {restitution: 1.2}", "dem.restitution"),
+        ("case: disk_dissolution\ndem: {dt_fraction: 0.5}",
+         "dem.dt_fraction = 0.5 is out of range; allowed: value > 0.0 and value <= 0.2"),
         ("case: disk_dissolution\ndem: {max_steps: 10.5}", "dem.max_steps: expected an integer, got 10.5"),
         (
             "case: disk_dissolution\nmaterial: {density: stone}",
