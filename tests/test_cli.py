@@ -132,3 +132,21 @@ def test_info_refuses_foreign_and_oversized_files_without_reading_them(tmp_path,
         done = pfdem("info", str(path), check=False)
         assert done.returncode == 2 and message in done.stderr, done.stderr
         assert "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize(
+    "case, assignment, message",
+    [
+        ("oedometer_acid", "case_params.grains=100000000000", "a sample of 100000000000 grains"),
+        ("disk_dissolution", "case_params.grains=100000000000", "a sample of 100000000000 grains"),
+        ("oedometer_acid", "phasefield.nodes_per_width=1000000", "a phase-field mesh of"),
+        ("pressure_solution_two_grains", "case_params.radius=1000", "a phase-field mesh of"),
+    ],
+)
+def test_sizes_no_machine_holds_are_refused_up_front(tmp_path, case, assignment, message):
+    """One line naming the estimate and the machine's memory, within seconds, no traceback."""
+    config = tmp_path / "c.yaml"
+    config.write_text(pfdem("defaults", case, "--set", assignment).stdout)
+    done = pfdem("run", str(config), "-o", str(tmp_path / "r.nc"), "-q", check=False)
+    assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
+    assert message in done.stderr and "GiB, more than this machine's" in done.stderr

@@ -41,6 +41,15 @@ initial column height H₀ = d₀ + 2R (d₀ the initial centre distance); the o
 divided the same approach by 4R (2.5 % larger than H₀ at δ = 0.1R). The centroid distance is
 not used because dissolution and precipitation move the centroids without any approach.
 
+What creep exponent to expect. With δ held, ∫E_mec = α·U is fixed and spread over the
+contact zone, whose width a grows with the approach u of two disks as a ≈ 2√(R·u), so
+E_mec ∝ 1/a ∝ u^{-1/2}. Under reaction control (solute carried off fast: large κ_c, small
+L) the contact dissolves at a normal speed ∝ L·E_mec, so du/dt ∝ u^{-1/2} and u ∝ t^{2/3}.
+Under diffusion control (small κ_c) the solute made over the width a must diffuse out across
+a, a flux ∝ κ_c·E_mec/a shared by a width a: du/dt ∝ κ_c/a³ ∝ u^{-3/2} and u ∝ t^{2/5}. The
+paper's 1/3 is the three-dimensional, diffusion-controlled value (a² ∝ u, area ∝ a²); a 2D
+model is expected between 2/5 and 2/3, not at 1/3.
+
 The case's ``DEFAULTS`` carry Table 2 into the ``phasefield`` section (κ_η 0.01 → 1e-14
 J/m, κ_c 50 → 5e-11 m²/s, χ 0.5, L 1, dt₀ 0.2 s, levels control) and the double-well
 height of the original code, h = 20κ/w²/16 = 6.3e-5 J/m³ (its f_loc had no factor 16;

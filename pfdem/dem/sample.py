@@ -45,6 +45,7 @@ from pfdem.dem.engine import Stage, relax
 from pfdem.dem.grains import disks, polygons
 from pfdem.dem.walls import oedometer
 from pfdem.geometry import polygon
+from pfdem.resources import GRAIN_BYTES_PER_VERTEX, check_fits
 from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Contacts, Grains, Walls
 
 
@@ -154,6 +155,7 @@ def generate(
         raise ValueError("square grains need discretise=True")
     if not 0.0 <= dissolvable_fraction < 1.0:
         raise ValueError(f"dissolvable_fraction must be in [0, 1), got {dissolvable_fraction}")
+    check_fits(n_grains * n_vertices * GRAIN_BYTES_PER_VERTEX, f"a sample of {n_grains} grains")
     if dissolvable_sizes is None:
         dissolvable_sizes = SQUARE_SIDES if dissolvable_shape == "square" else DISK_RADII
     ru, pu = np.asarray(radii, float), np.asarray(fractions, float)

@@ -41,6 +41,7 @@ from skfem.helpers import dot, grad
 
 from pfdem.config import PhaseFieldParams
 from pfdem.phasefield.interface import nodes_per_width, slope_width
+from pfdem.resources import MESH_BYTES_PER_NODE, check_fits
 
 
 @dataclass(frozen=True, slots=True)
@@ -133,12 +134,14 @@ def setup(
     if shape is None:
         target = slope_width(params.gradient_coefficient, params.barrier_height)
         target /= params.nodes_per_width
-        ny = _fast_count(math.ceil((y1 - y0) / target) + 1)
-        nx = _fast_count(math.ceil((x1 - x0) / target) + 1)
+        ny, nx = (math.ceil(length / target) + 1 for length in (y1 - y0, x1 - x0))
+        check_fits(nx * ny * MESH_BYTES_PER_NODE, f"a phase-field mesh of {ny} × {nx} nodes")
+        ny, nx = _fast_count(ny), _fast_count(nx)
     else:
         ny, nx = (int(v) for v in shape)
         if ny < 2 or nx < 2:
             raise ValueError(f"shape (ny, nx) needs at least 2 nodes each way, got {shape}")
+        check_fits(nx * ny * MESH_BYTES_PER_NODE, f"a phase-field mesh of {ny} × {nx} nodes")
     xs, ys = np.linspace(x0, x1, nx), np.linspace(y0, y1, ny)
     dx, dy = xs[1] - xs[0], ys[1] - ys[0]
     kappa, h = params.gradient_coefficient, params.barrier_height
