@@ -126,3 +126,33 @@ def test_checkpoint_refuses_python_objects(tmp_path):
     state = Outer(0, Inner(np.array([{}], dtype=object), 0.0), "", False, None)
     with pytest.raises(TypeError, match="inner.a"):
         checkpoint.save(tmp_path / "c.npz", state)
+
+
+def test_checkpoint_reads_only_the_members_its_state_names(tmp_path):
+    """An extra member (here 400 MB of zeros, compressed to < 1 MB) is never decompressed:
+    loading stays fast and small; a file that is not an archive is a one-line ValueError."""
+    import resource
+    import time
+    import zipfile
+
+    from pfdem.io import checkpoint
+
+    @dataclasses.dataclass(frozen=True)
+    class S:
+        a: np.ndarray
+        n: int
+
+    path = tmp_path / "c.npz"
+    checkpoint.save(path, S(np.arange(3.0), 4))
+    with zipfile.ZipFile(path, "a", compression=zipfile.ZIP_DEFLATED) as z, \
+            z.open("extra.npy", "w", force_zip64=True) as member:
+        np.lib.format.write_array(member, np.zeros(50_000_000))
+    assert path.stat().st_size < 2_000_000
+    before, start = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, time.perf_counter()
+    state, _ = checkpoint.load(path, S)
+    assert time.perf_counter() - start < 1.0
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 100_000  # kB
+    assert state.n == 4 and state.a.tolist() == [0.0, 1.0, 2.0]
+    (tmp_path / "x.npz").write_text("not a zip")
+    with pytest.raises(ValueError, match="is not a readable checkpoint"):
+        checkpoint.load(tmp_path / "x.npz", S)

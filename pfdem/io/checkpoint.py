@@ -13,6 +13,7 @@ import dataclasses
 import os
 import tempfile
 import typing
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -82,7 +83,30 @@ def load(path: str | Path, cls: type) -> tuple[Any, dict[str, str]]:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"no checkpoint at {path}")
-    with np.load(path, allow_pickle=False) as archive:
-        arrays = {k: archive[k] for k in archive.files}
-    meta = {k.removeprefix("meta."): str(v) for k, v in arrays.items() if k.startswith("meta.")}
-    return _build(cls, "state.", arrays), meta
+    try:
+        archive = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
+        raise ValueError(f"{path} is not a readable checkpoint ({err})") from None
+    if not isinstance(archive, np.lib.npyio.NpzFile):
+        raise ValueError(f"{path} is not a readable checkpoint (one array, not an archive)")
+    with archive:
+        members = _Members(archive)
+        meta = {k.removeprefix("meta."): str(members[k]) for k in archive.files
+                if k.startswith("meta.")}  # fmt: skip
+        return _build(cls, "state.", members), meta
+
+
+class _Members:
+    """The archive's arrays read on demand: only the members the state type names are
+    decompressed (an extra member, however large, is never read)."""
+
+    def __init__(self, archive):
+        self._archive, self._names, self._read = archive, set(archive.files), {}
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._names
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        if key not in self._read:
+            self._read[key] = self._archive[key]
+        return self._read[key]
