@@ -48,7 +48,13 @@ L) the contact dissolves at a normal speed ∝ L·E_mec, so du/dt ∝ u^{-1/2} a
 Under diffusion control (small κ_c) the solute made over the width a must diffuse out across
 a, a flux ∝ κ_c·E_mec/a shared by a width a: du/dt ∝ κ_c/a³ ∝ u^{-3/2} and u ∝ t^{2/5}. The
 paper's 1/3 is the three-dimensional, diffusion-controlled value (a² ∝ u, area ∝ a²); a 2D
-model is expected between 2/5 and 2/3, not at 1/3.
+model is expected between 2/5 and 2/3, not at 1/3. What the case gives (paper profile, 1000
+iterations, log–log slope after the first 20 % of the records): 0.34 with Table 2
+(κ_c = 5e-11 m²/s, ε = 0.15 at 1150 s), 0.50 with κ_c × 100 (ε = 0.51: the approach reaches
+R, where a ≈ 2√(R·u) no longer holds and a saturates) and 0.14 with κ_c / 100 (ε = 0.013:
+the solute left in the contact brings χc up to E_mec, so the contact stops dissolving — an
+equilibrium limit, not the thin-film diffusion of the argument). Neither limit is reached
+cleanly, and Table 2's run sits near 1/3 between them by its parameters, not by geometry.
 
 The case's ``DEFAULTS`` carry Table 2 into the ``phasefield`` section (κ_η 0.01 → 1e-14
 J/m, κ_c 50 → 5e-11 m²/s, χ 0.5, L 1, dt₀ 0.2 s, levels control) and the double-well
