@@ -10,10 +10,12 @@ This module is the only place with logging set-up, timing and the progress bar.
 from __future__ import annotations
 
 import argparse
+import fcntl
 import logging
 import os
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numba
@@ -57,9 +59,6 @@ def execute(case, config: cfg.Config, state, run_path: Path, quiet: bool = False
     def finished(state) -> bool:
         return state.iteration >= config.run.max_iterations or case.done(state, config)
 
-    if state.iteration == 0:
-        save(state)
-        checkpoint.save(ckpt, state, config=config_yaml, version=__version__)
     unconverged = _not_converged(netcdf.open_run(run_path))
     started = time.perf_counter()
     bar = tqdm(
@@ -75,7 +74,7 @@ def execute(case, config: cfg.Config, state, run_path: Path, quiet: bool = False
             state = case.step(state, config)
             save(state)
             if state.iteration % config.run.checkpoint_every == 0 or finished(state):
-                checkpoint.save(ckpt, state, config=config_yaml, version=__version__)
+                _checkpoint(ckpt, state, config_yaml, run_path)
             record = case.record(state)
             unconverged += int(record.get("converged", 1) == 0)
             bar.n = min(100, round(100 * case.progress(state, config)))
@@ -115,13 +114,73 @@ def _check_output(run_path: Path, force: bool) -> None:
             if not parent.is_dir():
                 raise cfg.ConfigError(f"cannot write {run_path}: {parent} is a file")
             break
-    if run_path.exists() and not force:
+    ckpt = checkpoint_path(run_path)
+    if ckpt.exists():
+        owner = checkpoint.metadata(ckpt).get("run_file")
+        if owner and owner != run_path.name and (run_path.parent / owner).exists():
+            raise cfg.ConfigError(
+                f"{ckpt} is the checkpoint of {run_path.parent / owner}; choose another name "
+                f"than {run_path.name}"
+            )
+        if not force and run_path.exists() and owner == run_path.name:
+            raise cfg.ConfigError(
+                f"{run_path} exists; use 'pfdem resume {run_path}' or --force to overwrite it"
+            )
+        if not force:
+            raise cfg.ConfigError(
+                f"{ckpt} exists without its run file {owner or run_path.name}; remove it or "
+                "use --force"
+            )
+    if run_path.exists() and not force and not _restartable(run_path):
         raise cfg.ConfigError(
-            f"{run_path} exists; use 'pfdem resume {run_path}' or --force to overwrite it"
+            f"{run_path} exists (with recorded iterations, or not a pfdem run file) and has "
+            "no checkpoint to resume from; use --force to overwrite it"
         )
     run_path.parent.mkdir(parents=True, exist_ok=True)
     if not os.access(run_path.parent, os.W_OK):
         raise cfg.ConfigError(f"cannot write {run_path}: {run_path.parent} is not writable")
+
+
+def _restartable(run_path: Path) -> bool:
+    """A pfdem run file that holds no more than the built state (a run stopped before its
+    first checkpoint): it is restarted without --force. Anything else is kept."""
+    try:
+        with netcdf.inspect_run(run_path) as run:
+            return run.sizes.get("iteration", 0) <= 1
+    except (OSError, ValueError):
+        return False
+
+
+def _checkpoint(ckpt: Path, state, config_yaml: str, run_path: Path) -> None:
+    checkpoint.save(ckpt, state, config=config_yaml, version=__version__, run_file=run_path.name)
+
+
+@contextmanager
+def _lock(run_path: Path):
+    """Hold an exclusive lock on ``run_path`` (a ``.RUN.lock`` file beside it) for the run:
+    a second process writing the same run file is refused."""
+    path = run_path.parent / f".{run_path.name}.lock"
+    with open(path, "w") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise cfg.ConfigError(f"another pfdem process is writing {run_path}") from None
+        yield
+
+
+def start(case, config: cfg.Config, state, run_path: Path) -> None:
+    """Write the run file with its first record under a temporary name, rename it into
+    place, then write the first checkpoint: a kill at any moment leaves either nothing, a run
+    file with only the built state and no checkpoint (``pfdem run`` restarts it without
+    --force), or a resumable run."""
+    config_yaml = cfg.dumps(config, commented=False)
+    part = run_path.parent / f".{run_path.name}.part"
+    netcdf.create(part, case=config.case, config_yaml=config_yaml, seed=config.run.seed,
+                  static=case.static(state))  # fmt: skip
+    netcdf.write_record(part, 0, case.record(state))
+    netcdf.write_snapshot(part, 0, case.snapshot(state))
+    os.replace(part, run_path)
+    _checkpoint(checkpoint_path(run_path), state, config_yaml, run_path)
 
 
 def cmd_run(args) -> int:
@@ -132,19 +191,15 @@ def cmd_run(args) -> int:
     run_path = Path(args.output)
     _check_output(run_path, args.force)
     case = cases.get(config.case)
-    log.info("building case %s (seed %d): generating and loading the sample", config.case,
-             config.run.seed)  # fmt: skip
-    started = time.perf_counter()
-    state = case.build(config)
-    log.info("built in %.1f s", time.perf_counter() - started)
-    netcdf.create(
-        run_path,
-        case=config.case,
-        config_yaml=cfg.dumps(config, commented=False),
-        seed=config.run.seed,
-        static=case.static(state),
-    )
-    execute(case, config, state, run_path, args.quiet)
+    with _lock(run_path):
+        log.info("building case %s (seed %d): generating and loading the sample", config.case,
+                 config.run.seed)  # fmt: skip
+        started = time.perf_counter()
+        state = case.build(config)
+        log.info("built in %.1f s", time.perf_counter() - started)
+        checkpoint_path(run_path).unlink(missing_ok=True)  # --force: the old run's
+        start(case, config, state, run_path)
+        execute(case, config, state, run_path, args.quiet)
     return 0
 
 
@@ -153,11 +208,20 @@ def cmd_resume(args) -> int:
     attrs = netcdf.attributes(run_path)
     config = load_config(str(attrs["config"]))
     case = cases.get(config.case)
-    state, meta = checkpoint.load(checkpoint_path(run_path), case.State)
-    if meta.get("config") != attrs["config"]:
-        raise cfg.ConfigError(f"the checkpoint of {run_path} belongs to another config")
-    log.info("resuming %s at iteration %d", run_path, state.iteration)
-    execute(case, config, state, run_path, args.quiet)
+    ckpt = checkpoint_path(run_path)
+    if not ckpt.exists():
+        raise cfg.ConfigError(
+            f"{run_path} has no checkpoint ({ckpt}): it stopped before its first one; start it "
+            f"again with 'pfdem run CONFIG -o {run_path}'"
+        )
+    with _lock(run_path):
+        state, meta = checkpoint.load(ckpt, case.State)
+        if meta.get("config") != attrs["config"]:
+            raise cfg.ConfigError(f"the checkpoint of {run_path} belongs to another config")
+        if meta.get("run_file", run_path.name) != run_path.name:
+            raise cfg.ConfigError(f"{ckpt} belongs to run file {meta['run_file']!r}")
+        log.info("resuming %s at iteration %d", run_path, state.iteration)
+        execute(case, config, state, run_path, args.quiet)
     return 0
 
 

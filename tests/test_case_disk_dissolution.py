@@ -89,13 +89,11 @@ def test_resume_from_checkpoint_is_identical(built, config, tmp_path):
 def test_run_file_has_a_k0_series(built, config, tmp_path):
     """Driving the case writes a run file whose k0 series has one value per iteration."""
     from pfdem import cli
-    from pfdem.config import dumps
     from pfdem.io import netcdf
 
     short = dataclasses.replace(config, run=RunParams(seed=3, max_iterations=3))
     path = tmp_path / "run.nc"
-    netcdf.create(path, case=short.case, config_yaml=dumps(short, commented=False), seed=3,
-                  static=case.static(built))  # fmt: skip
+    cli.start(case, short, built, path)
     cli.execute(case, short, built, path, quiet=True)
     k0 = netcdf.open_run(path)["k0"].values
     assert k0.shape == (4,) and np.all(np.isfinite(k0)) and np.all((k0 > 0.3) & (k0 < 1.5))

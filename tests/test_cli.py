@@ -150,3 +150,67 @@ def test_sizes_no_machine_holds_are_refused_up_front(tmp_path, case, assignment,
     done = pfdem("run", str(config), "-o", str(tmp_path / "r.nc"), "-q", check=False)
     assert done.returncode == 2 and "Traceback" not in done.stderr, done.stderr
     assert message in done.stderr and "GiB, more than this machine's" in done.stderr
+
+
+def _killed_at(config, output, target: str) -> None:
+    """``pfdem run`` killed (SIGKILL) when it first calls ``target`` (module:function)."""
+    import subprocess
+    import sys
+    import textwrap
+
+    module, name = target.split(":")
+    script = textwrap.dedent(f"""
+        import importlib, os, signal
+        from pfdem import cli
+        where = importlib.import_module({module!r})
+        def dying(*args, **kwargs):
+            os.kill(os.getpid(), signal.SIGKILL)
+        setattr(where, {name!r}, dying)
+        cli.main(["run", {str(config)!r}, "-o", {str(output)!r}, "-q"])
+    """)
+    assert subprocess.run([sys.executable, "-c", script]).returncode == -9
+
+
+@pytest.mark.parametrize(
+    "target, left",
+    [
+        ("pfdem.io.netcdf:write_record", "nothing"),  # the run file is still a .part
+        ("os:replace", "nothing"),
+        ("pfdem.io.checkpoint:save", "restartable"),  # renamed, no checkpoint yet
+    ],
+)
+def test_a_kill_in_the_first_write_leaves_a_run_that_starts_again(tmp_path, tiny_config,
+                                                                  target, left):
+    """Killed while the run file and the first checkpoint are written: either no run file
+    (a plain rerun works) or a run file holding only the built state and no checkpoint,
+    which 'pfdem run' restarts without --force and 'pfdem resume' explains in one line."""
+    run = tmp_path / "r.nc"
+    _killed_at(tiny_config, run, target)
+    assert run.exists() == (left == "restartable")
+    if left == "restartable":
+        done = pfdem("resume", str(run), check=False)
+        assert done.returncode == 2 and "has no checkpoint" in done.stderr
+    pfdem("run", str(tiny_config), "-o", str(run), "-q")
+    assert netcdf.open_run(run).sizes["iteration"] > 1
+
+
+def test_checkpoints_are_never_shared_or_silently_replaced(tmp_path, tiny_config):
+    """An orphan RUN.ckpt.npz is kept unless --force; r.h5 cannot take the checkpoint of an
+    existing r.nc even with --force; a second process on the same run file is refused."""
+    import fcntl
+    import shutil
+
+    run = tmp_path / "r.nc"
+    pfdem("run", str(tiny_config), "-o", str(run), "-q")
+    ckpt = cli.checkpoint_path(run)
+    done = pfdem("run", str(tiny_config), "-o", str(tmp_path / "r.h5"), "--force", check=False)
+    assert done.returncode == 2 and "is the checkpoint of" in done.stderr
+    shutil.move(run, tmp_path / "elsewhere.nc")
+    done = pfdem("run", str(tiny_config), "-o", str(run), check=False)
+    assert done.returncode == 2 and "exists without its run file" in done.stderr
+    assert ckpt.exists()
+    with open(tmp_path / ".r.nc.lock", "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        done = pfdem("run", str(tiny_config), "-o", str(run), "--force", check=False)
+        assert done.returncode == 2 and "another pfdem process is writing" in done.stderr
+    pfdem("run", str(tiny_config), "-o", str(run), "--force", "-q")

@@ -80,7 +80,23 @@ def save(path: str | Path, state: Any, **metadata: str) -> None:
 
 def load(path: str | Path, cls: type) -> tuple[Any, dict[str, str]]:
     """Read a checkpoint written by :func:`save`: the state as ``cls`` and the metadata."""
-    path = Path(path)
+    archive = _open(Path(path))
+    with archive:
+        members = _Members(archive)
+        meta = {k.removeprefix("meta."): str(members[k]) for k in archive.files
+                if k.startswith("meta.")}  # fmt: skip
+        return _build(cls, "state.", members), meta
+
+
+def metadata(path: str | Path) -> dict[str, str]:
+    """The string metadata of a checkpoint, without reading its state."""
+    archive = _open(Path(path))
+    with archive:
+        return {k.removeprefix("meta."): str(archive[k]) for k in archive.files
+                if k.startswith("meta.")}  # fmt: skip
+
+
+def _open(path: Path):
     if not path.exists():
         raise FileNotFoundError(f"no checkpoint at {path}")
     try:
@@ -89,11 +105,7 @@ def load(path: str | Path, cls: type) -> tuple[Any, dict[str, str]]:
         raise ValueError(f"{path} is not a readable checkpoint ({err})") from None
     if not isinstance(archive, np.lib.npyio.NpzFile):
         raise ValueError(f"{path} is not a readable checkpoint (one array, not an archive)")
-    with archive:
-        members = _Members(archive)
-        meta = {k.removeprefix("meta."): str(members[k]) for k in archive.files
-                if k.startswith("meta.")}  # fmt: skip
-        return _build(cls, "state.", members), meta
+    return archive
 
 
 class _Members:
