@@ -34,7 +34,11 @@ import yaml
 
 
 class ConfigError(ValueError):
-    """A configuration value or key is not acceptable; the message is one line."""
+    """A configuration value or key is not acceptable; the message is one line (control
+    characters a crafted key or value brings are shown escaped)."""
+
+    def __init__(self, message: str):
+        super().__init__("".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message)))
 
 
 def param(default: Any, unit: str, doc: str, *, gt=None, ge=None, lt=None, le=None):
