@@ -14,7 +14,7 @@ columns:
   seed: run.seed
 profiles:
   smoke: {case_profile: quick, set: {case_params.grains: 20, run.max_iterations: 3}, runtime: 5, mem_mb: 1000}
-  # 60 grains, 2 % radius steps to 60 % dissolved (19 iterations), 3 seeds
+  # 60 grains, 2 % radius steps to 60 % dissolved (19 iterations), 2 seeds
   quick: {case_profile: quick, set: {case_params.target_dissolved: 0.6}, runtime: 15, mem_mb: 1500}
   paper: {case_profile: paper, runtime: 600, mem_mb: 4000}
 figures:
