@@ -19,7 +19,7 @@ from matplotlib.collections import LineCollection, PolyCollection
 from matplotlib.figure import Figure
 
 from analysis import stats
-from analysis.gather import band
+from analysis.gather import band, group_label, groups
 from pfdem.io.netcdf import snapshot_contacts
 
 KIND_COLOURS = ("#b8b8b8", "#d9822b")  # undissolvable, dissolvable
@@ -34,14 +34,7 @@ def label(da: xr.DataArray, fallback: str = "", width: int = 45) -> str:
 
 def _groups(ds: xr.Dataset, by: Sequence[str]) -> list[tuple[str, np.ndarray]]:
     """(label, run indices) of each group of equal ``by`` values, in sorted order."""
-    if not by:
-        return [("all runs", np.arange(ds.sizes["run"]))]
-    keys = list(zip(*(ds[b].values.tolist() for b in by), strict=True))
-    return [
-        (", ".join(f"{b}={v}" for b, v in zip(by, key, strict=True)),
-         np.array([k for k, other in enumerate(keys) if other == key]))
-        for key in sorted(set(keys))
-    ]  # fmt: skip
+    return [(group_label(by, key), members) for key, members in groups(ds, by)]
 
 
 def _grid(count: int, width: float = 4.2, height: float = 3.4):
@@ -107,7 +100,7 @@ def curves(
             for text, members in groups:
                 _band(ax, x, ds[item].isel(run=members), text,
                       converged=_converged(ds, members, item))  # fmt: skip
-            ax.set_ylabel(label(ds[item], item))
+            ax.set_ylabel(label(ds[item], item, 35))
         else:
             text, members = item
             for var in variables:
@@ -121,8 +114,30 @@ def curves(
             )
         ax.set_xlabel(label(ds[axis], axis), fontsize="small")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize="x-small")
-    return _save(fig, out)
+        ax.ticklabel_format(axis="y", useOffset=False)
+        if panels == "group":
+            ax.legend(fontsize="x-small")
+        elif any(t.startswith("not converged") for t in ax.get_legend_handles_labels()[1]):
+            crosses = [(h, t) for h, t in zip(*ax.get_legend_handles_labels(), strict=True)
+                       if t.startswith("not converged")]  # fmt: skip
+            ax.legend(*zip(*crosses, strict=True), fontsize="x-small")
+    if panels == "group":
+        return _save(fig, out)
+    return _save(fig, out, rect=_figure_legend(fig, axes[0], 2))
+
+
+def _figure_legend(fig, ax, columns: int) -> tuple[float, float, float, float]:
+    """One legend for the whole figure, below the panels, from the lines of ``ax`` (the
+    groups, drawn alike in every panel; the 'not converged' crosses left to the panels).
+    Returns the rect the panels are laid out in."""
+    handles, labels = ax.get_legend_handles_labels()
+    keep = [k for k, t in enumerate(labels) if not t.startswith("not converged")]
+    ncol = max(1, min(columns, len(keep)))
+    fig.legend([handles[k] for k in keep], [labels[k] for k in keep], loc="lower center",
+               ncol=ncol, fontsize="small", bbox_to_anchor=(0.5, 0.0))  # fmt: skip
+    extra = 0.22 * -(-len(keep) // ncol) + 0.1  # inches the legend needs
+    fig.set_figheight(fig.get_figheight() + extra)
+    return (0.0, extra / fig.get_figheight(), 1.0, 1.0)
 
 
 def compare(
@@ -167,11 +182,7 @@ def compare(
                 ax.set_xlabel(label(ds[axis], axis), fontsize="small")
             ax.set_ylabel(label(ds[var], var, 30), fontsize="small")
             ax.grid(alpha=0.3)
-    handles, labels = grid[0, 0].get_legend_handles_labels()
-    keep = [k for k, t in enumerate(labels) if not t.startswith("not converged")]
-    fig.legend([handles[k] for k in keep], [labels[k] for k in keep], loc="lower center",
-               ncol=min(4, len(keep)), fontsize="small", bbox_to_anchor=(0.5, 0.0))  # fmt: skip
-    return _save(fig, out, rect=(0, 0.06, 1, 1))
+    return _save(fig, out, rect=_figure_legend(fig, grid[0, 0], 4))
 
 
 def runs(ds: xr.Dataset, var: str, axis: str, by: Sequence[str], out: str | Path) -> Path:

@@ -87,6 +87,19 @@ def on_axis(
     return ds
 
 
+def groups(ds: xr.Dataset, by: Sequence[str]) -> list[tuple[tuple, np.ndarray]]:
+    """(``by`` values, run indices) of each group of runs with equal ``by`` coordinates, in
+    sorted order; one group of every run without ``by``."""
+    keys = list(zip(*(ds[b].values.tolist() for b in by), strict=True)) or [()] * ds.sizes["run"]
+    return [(key, np.array([k for k, other in enumerate(keys) if other == key]))
+            for key in sorted(set(keys))]  # fmt: skip
+
+
+def group_label(by: Sequence[str], key: tuple) -> str:
+    """'b=v, ...' of a group of :func:`groups`, or 'all runs'."""
+    return ", ".join(f"{b}={v}" for b, v in zip(by, key, strict=True)) or "all runs"
+
+
 def band(ds: xr.Dataset, var: str, by: Sequence[str] = ()) -> xr.Dataset:
     """Mean, first and third quartile of ``var`` over the runs, per group of ``by`` values.
 
@@ -94,16 +107,9 @@ def band(ds: xr.Dataset, var: str, by: Sequence[str] = ()) -> xr.Dataset:
     ``group`` dimension whose coordinates are the ``by`` values.
     """
     da = ds[var]
-    if not by:
-        groups = {(): np.arange(ds.sizes["run"])}
-    else:
-        keys = list(zip(*(ds[b].values.tolist() for b in by), strict=True))
-        groups = {}
-        for k, key in enumerate(keys):
-            groups.setdefault(key, []).append(k)
     parts = []
-    for key, members in groups.items():
-        sub = da.isel(run=list(members))
+    for key, members in groups(ds, by):
+        sub = da.isel(run=members)
         with np.errstate(all="ignore"), warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             part = xr.Dataset(

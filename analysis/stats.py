@@ -26,7 +26,7 @@ import numpy as np
 import xarray as xr
 from scipy import stats as scipy_stats
 
-from analysis.gather import band, on_axis
+from analysis.gather import band, groups, on_axis
 
 STATISTICS = ("iqr", "median")
 
@@ -177,9 +177,10 @@ def noise(
 
 def same(value, reference) -> bool:
     """Run-sheet values compared as text (``false`` in a sheet, False or 0 once gathered)."""
-    text = str(value).lower()
-    return text == str(reference).lower() or (text, str(reference).lower()) in (
-        ("0", "false"), ("1", "true"), ("false", "0"), ("true", "1"))
+    def text(v) -> str:
+        return {"0": "false", "1": "true"}.get(str(v).lower(), str(v).lower())
+
+    return text(value) == text(reference)
 
 
 def mean_interval(values: np.ndarray, confidence: float = 0.95) -> dict:
@@ -198,14 +199,13 @@ def mean_interval(values: np.ndarray, confidence: float = 0.95) -> dict:
 
 
 def _at_table(
-    values: np.ndarray, keys: list[tuple], names: list[str], axis: str,
+    values: np.ndarray, ds: xr.Dataset, names: list[str], axis: str,
     at_values: Sequence[float], confidence: float,
 ) -> list[dict]:  # fmt: skip
-    """One row per (group, axis value): the group's ``names`` = key, n, mean, interval;
-    ``values`` (run, axis value), ``keys`` one tuple per run."""
+    """One row per (group of ``names`` in ``ds``, axis value): the group's ``names``, n,
+    mean and interval of ``values`` (run, axis value), one row of ``values`` per run."""
     out = []
-    for key in sorted(set(keys), key=str):
-        members = [k for k, other in enumerate(keys) if other == key]
+    for key, members in groups(ds, names):
         for j, x in enumerate(at_values):
             out.append({**dict(zip(names, key, strict=True)), axis: float(x),
                         **mean_interval(values[members, j], confidence)})  # fmt: skip
@@ -230,9 +230,7 @@ def at(
     ``match`` columns (e.g. a dissolution run and its no-dissolution control of the same
     seed), summarised per group of the ``by`` columns other than ``column``."""
     grid = on_axis(gathered, axis, np.asarray(values, float))[var].values  # (run, value)
-    keys = list(zip(*(gathered[b].values.tolist() for b in by), strict=True))
-
-    rows = _at_table(grid, keys, list(by), axis, values, confidence)
+    rows = _at_table(grid, gathered, list(by), axis, values, confidence)
     result = {"variable": var, "axis": axis, "at": list(map(float, values)),
               "confidence": confidence, "rows": rows}  # fmt: skip
     if difference:
@@ -247,8 +245,8 @@ def at(
             raise ValueError(f"no run has a reference run with {column} = {reference}")
         names = [b for b in by if b != column]
         diffs = np.array([grid[r] - grid[c] for r, c in pairs])
-        keys = [tuple(gathered[b].values.tolist()[r] for b in names) for r, _ in pairs]
-        rows = _at_table(diffs, keys, names, axis, values, confidence)
+        runs = gathered.isel(run=[r for r, _ in pairs])
+        rows = _at_table(diffs, runs, names, axis, values, confidence)
         result["difference"] = {"column": column, "reference": reference, "match": match,
                                 "rows": rows}  # fmt: skip
     return result

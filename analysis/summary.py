@@ -25,6 +25,7 @@ import numpy as np
 import xarray as xr
 
 from analysis import stats
+from analysis.gather import group_label, groups
 
 
 def _plain(value):
@@ -96,14 +97,12 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
         med_all = stats.noise(gathered, var, x, spec.get("late", 0.5), "median")
         runs = np.nonzero(np.isfinite(iqr_all.values).any(axis=1))[0]
         iqr_all, med_all = iqr_all.isel(run=runs), med_all.isel(run=runs)
-        keys = list(zip(*(iqr_all[b].values.tolist() for b in by), strict=True)) or [()] * len(runs)
-        groups = {}
-        for key in sorted(set(keys), key=str):
-            members = [r for r, other in enumerate(keys) if other == key]
+        per_group = {}
+        for key, members in groups(iqr_all.to_dataset(name=var), by):
             iqr, med = iqr_all.isel(run=members), med_all.isel(run=members)
             mean_iqr = iqr.mean("run", skipna=True).values
-            text = ", ".join(f"{b}={v}" for b, v in zip(by, key, strict=True))
-            groups[text or "all runs"] = {
+            text = group_label(by, key)
+            per_group[text] = {
                 x: iqr[x].values.tolist(),
                 "iqr_mean": mean_iqr.tolist(),
                 "median_mean": med.mean("run", skipna=True).values.tolist(),
@@ -111,10 +110,10 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
             }
             ratio = mean_iqr[-1] / mean_iqr[0] if mean_iqr[0] > 0 else np.nan
             xs = iqr[x].values
-            lines.append(f"late Q3 − Q1 of {var}{f' ({text})' if text else ''}: "
+            lines.append(f"late Q3 − Q1 of {var}{f' ({text})' if by else ''}: "
                          f"{mean_iqr[0]:.3g} at {x} = {xs[0]:g}, "
                          f"{mean_iqr[-1]:.3g} at {xs[-1]:g} (ratio {ratio:.2g})")  # fmt: skip
-        out["noise"][var] = groups if by else groups["all runs"]
+        out["noise"][var] = per_group if by else per_group["all runs"]
     out["conclusion"] = "; ".join(lines)
     return _plain(out)
 

@@ -128,11 +128,10 @@ def test_checkpoint_refuses_python_objects(tmp_path):
         checkpoint.save(tmp_path / "c.npz", state)
 
 
-def test_checkpoint_reads_only_the_members_its_state_names(tmp_path):
-    """An extra member (here 400 MB of zeros, compressed to < 1 MB) is never decompressed:
-    loading stays fast and small; a file that is not an archive is a one-line ValueError."""
-    import resource
-    import time
+def test_checkpoint_reads_only_the_members_its_state_names(tmp_path, monkeypatch):
+    """An extra member (400 MB of zeros, < 2 MB on disk) is never decompressed: the members
+    read are exactly the state's fields and the metadata; a file that is not an archive is a
+    one-line ValueError."""
     import zipfile
 
     from pfdem.io import checkpoint
@@ -143,16 +142,18 @@ def test_checkpoint_reads_only_the_members_its_state_names(tmp_path):
         n: int
 
     path = tmp_path / "c.npz"
-    checkpoint.save(path, S(np.arange(3.0), 4))
+    checkpoint.save(path, S(np.arange(3.0), 4), config="x")
     with zipfile.ZipFile(path, "a", compression=zipfile.ZIP_DEFLATED) as z, \
             z.open("extra.npy", "w", force_zip64=True) as member:
         np.lib.format.write_array(member, np.zeros(50_000_000))
     assert path.stat().st_size < 2_000_000
-    before, start = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, time.perf_counter()
-    state, _ = checkpoint.load(path, S)
-    assert time.perf_counter() - start < 1.0
-    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 100_000  # kB
-    assert state.n == 4 and state.a.tolist() == [0.0, 1.0, 2.0]
+    read = []
+    getitem = np.lib.npyio.NpzFile.__getitem__
+    monkeypatch.setattr(np.lib.npyio.NpzFile, "__getitem__",
+                        lambda self, key: read.append(key) or getitem(self, key))
+    state, meta = checkpoint.load(path, S)
+    assert state.n == 4 and state.a.tolist() == [0.0, 1.0, 2.0] and meta["config"] == "x"
+    assert sorted(set(read)) == ["meta.config", "state.a", "state.n"]
     (tmp_path / "x.npz").write_text("not a zip")
     with pytest.raises(ValueError, match="is not a readable checkpoint"):
         checkpoint.load(tmp_path / "x.npz", S)
