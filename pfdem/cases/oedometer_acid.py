@@ -216,17 +216,24 @@ def _scheduled(state: State, config: Config, iteration: int) -> float:
     return oedometer.scheduled_fraction(r0, np.where(now < p.min_size * r0, 0.0, now))
 
 
-def _relax_only(state: State, config: Config) -> State:
-    """The control's iteration: relax the oedometer, remove nothing."""
+def _relaxed(state: State, config: Config, grains: Grains, contacts: Contacts, **changes):
+    """The next iteration's state: ``grains`` relaxed in the oedometer, what the relaxation
+    reported, the schedule's f_s, and the caller's ``changes``."""
     t0 = time.perf_counter()
-    stage = dem.relax(state.grains, state.walls, state.contacts, config.material, config.dem)
+    stage = dem.relax(grains, state.walls, contacts, config.material, config.dem)
     return dataclasses.replace(
         state, iteration=state.iteration + 1, grains=stage.grains, walls=stage.walls,
-        contacts=stage.contacts, size_reduction=0.0, removed=0, dem_steps=stage.steps,
-        converged=stage.converged, unbalanced=stage.unbalanced, dt=stage.dt,
-        dt_ratio=stage.dt_ratio, wall_time_dem=time.perf_counter() - t0, wall_time_pf=0.0,
-        wall_time_coupling=0.0, scheduled=_scheduled(state, config, state.iteration + 1),
+        contacts=stage.contacts, dem_steps=stage.steps, converged=stage.converged,
+        unbalanced=stage.unbalanced, dt=stage.dt, dt_ratio=stage.dt_ratio,
+        wall_time_dem=time.perf_counter() - t0,
+        scheduled=_scheduled(state, config, state.iteration + 1), **changes,
     )  # fmt: skip
+
+
+def _relax_only(state: State, config: Config) -> State:
+    """The control's iteration: relax the oedometer, remove nothing."""
+    return _relaxed(state, config, state.grains, state.contacts, size_reduction=0.0,
+                    removed=0, wall_time_pf=0.0, wall_time_coupling=0.0)  # fmt: skip
 
 
 def step(state: State, config: Config) -> State:
@@ -262,19 +269,13 @@ def step(state: State, config: Config) -> State:
     keep[diss[small | result.gone]] = False
     grains, contacts = _keep(grains, state.contacts, keep)
     t_coupling = time.perf_counter() - t_coupling + result.seconds_coupling
-    t0 = time.perf_counter()
-    stage = dem.relax(grains, state.walls, contacts, config.material, config.dem)
     gain = state.gain * float(np.clip(depth / achieved, 0.5, 2.0)) if achieved > 0 else state.gain
-    return dataclasses.replace(
-        state, iteration=state.iteration + 1, time=state.time + result.interval,
-        grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
+    return _relaxed(
+        state, config, grains, contacts, time=state.time + result.interval,
         gain=float(np.clip(gain, 0.25, 4.0)),
         size_reduction=achieved / _initial_dissolvable_radius(state),
         removed=int((~keep).sum()), lost_area=state.lost_area + float(result.lost_area.sum()),
-        dem_steps=stage.steps, converged=stage.converged, unbalanced=stage.unbalanced,
-        dt=stage.dt, dt_ratio=stage.dt_ratio,
-        wall_time_dem=time.perf_counter() - t0, wall_time_pf=result.seconds_pf,
-        wall_time_coupling=t_coupling, scheduled=_scheduled(state, config, state.iteration + 1),
+        wall_time_pf=result.seconds_pf, wall_time_coupling=t_coupling,
     )  # fmt: skip
 
 
