@@ -33,7 +33,7 @@ import numpy as np
 from scipy import ndimage, spatial
 
 from pfdem.geometry import polygon
-from pfdem.geometry.inside import signed_distance
+from pfdem.geometry.inside import signed_distance, signed_distance_lattice
 
 
 def cosine_profile(s: np.ndarray, width: float) -> np.ndarray:
@@ -76,7 +76,11 @@ def boundary_radius(vertices: np.ndarray, theta: np.ndarray) -> np.ndarray:
 
 
 def rebuild(
-    vertices: np.ndarray, points: np.ndarray, width: float, method: str = "radial"
+    vertices: np.ndarray,
+    points: np.ndarray,
+    width: float,
+    method: str = "radial",
+    lattice: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """η of each grain at the mesh nodes.
 
@@ -104,6 +108,8 @@ def rebuild(
             rel = points - centre
             theta = np.arctan2(rel[:, 1], rel[:, 0])
             s = np.hypot(rel[:, 0], rel[:, 1]) - boundary_radius(body, theta)
+        elif lattice is not None:
+            s = signed_distance_lattice(outline, *lattice, limit=0.5 * width).ravel()
         else:
             s = signed_distance(outline, points)
         eta[p] = cosine_profile(s, width)

@@ -92,6 +92,75 @@ def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     return _signed_distance_kernel(as_batch(vertices)[0], np.ascontiguousarray(pts))
 
 
+@njit(cache=True)
+def _lattice_kernel(v, xs, ys, limit):
+    n_vert, nx, ny = v.shape[0], xs.shape[0], ys.shape[0]
+    x0, y0 = xs[0], ys[0]
+    hx, hy = xs[1] - xs[0], ys[1] - ys[0]
+    d2 = np.full((ny, nx), limit * limit)
+    # the distance near each edge: only the nodes of the edge's box grown by ``limit``
+    for i in range(n_vert):
+        ax, ay = v[i - 1, 0], v[i - 1, 1]
+        bx, by = v[i, 0], v[i, 1]
+        dx, dy = bx - ax, by - ay
+        len2 = dx * dx + dy * dy
+        c0 = max(0, int(np.floor((min(ax, bx) - limit - x0) / hx)))
+        c1 = min(nx - 1, int(np.ceil((max(ax, bx) + limit - x0) / hx)))
+        r0 = max(0, int(np.floor((min(ay, by) - limit - y0) / hy)))
+        r1 = min(ny - 1, int(np.ceil((max(ay, by) + limit - y0) / hy)))
+        for r in range(r0, r1 + 1):
+            y = ys[r]
+            for c in range(c0, c1 + 1):
+                x = xs[c]
+                t = 0.0
+                if len2 > 0.0:
+                    t = min(1.0, max(0.0, ((x - ax) * dx + (y - ay) * dy) / len2))
+                ex = ax + t * dx - x
+                ey = ay + t * dy - y
+                d2[r, c] = min(d2[r, c], ex * ex + ey * ey)
+    # the sign: the crossing number of every node of a row from that row's edge crossings
+    out = np.empty((ny, nx))
+    cross = np.empty(n_vert)
+    for r in range(ny):
+        y = ys[r]
+        k = 0
+        for i in range(n_vert):
+            ax, ay = v[i - 1, 0], v[i - 1, 1]
+            bx, by = v[i, 0], v[i, 1]
+            if (ay > y) != (by > y):
+                cross[k] = ax + (y - ay) * (bx - ax) / (by - ay)
+                k += 1
+        for c in range(nx):
+            x = xs[c]
+            odd = False
+            for j in range(k):
+                if x < cross[j]:
+                    odd = not odd
+            dist = np.sqrt(d2[r, c])
+            out[r, c] = -dist if odd else dist
+    return out
+
+
+def signed_distance_lattice(
+    vertices: np.ndarray, xs: np.ndarray, ys: np.ndarray, limit: float
+) -> np.ndarray:
+    """:func:`signed_distance` at the nodes of a lattice, ``(ny, nx)`` m, clipped to
+    ±``limit`` m: the same numbers within ``limit`` of the polygon ``(V, 2)`` m, found only in
+    the band around its edges (a cosine rebuild needs no more), so the cost grows with the
+    perimeter, not with the lattice.
+
+    Parameters
+    ----------
+    vertices : (V, 2) float, m — one polygon.
+    xs, ys : (nx,), (ny,) float, m — evenly spaced, increasing node coordinates.
+    limit : float, m — distances beyond it are returned as ±limit.
+    """
+    if not limit > 0:
+        raise ValueError(f"limit must be > 0 m, got {limit}")
+    xs, ys = np.asarray(xs, dtype=float), np.asarray(ys, dtype=float)
+    return _lattice_kernel(as_batch(vertices)[0], xs, ys, float(limit))
+
+
 def contains(vertices: np.ndarray, points: np.ndarray, tol: float | None = None) -> np.ndarray:
     """Whether each point lies inside (or on the boundary of) each polygon.
 
