@@ -86,3 +86,47 @@ def test_non_star_shaped_grain_uses_the_signed_distance():
     eta = dem_to_pf.rebuild(L[None], pts, width=20e-6)[0]
     got = pf_to_dem.extract(eta.reshape(len(y), len(x)), x, y, 120)
     assert got.area == pytest.approx(5e-8, rel=0.02)
+
+
+@pytest.mark.parametrize("shape", ["disk", "square"])
+def test_track_of_a_rebuilt_field_returns_the_polygon_itself(shape):
+    """The η = ½ level of a rebuild is the polygon: tracking it moves no vertex by more than
+    a hundredth of a node spacing, and a square keeps its four exact corners."""
+    x, y, pts = lattice(400e-6, 161)  # dx = 5 µm
+    dx = x[1] - x[0]
+    if shape == "disk":
+        outline = polygon.disk(180e-6, 80)
+    else:
+        outline = polygon.square(300e-6, 80, angle=0.4)
+    outline = outline + np.array([20e-6, -15e-6])
+    eta = dem_to_pf.rebuild(outline[None], pts, width=12 * dx, method="signed_distance")[0]
+    got = pf_to_dem.track(eta.reshape(len(y), len(x)), x, y, outline, reach=12 * dx)
+    shift = np.argmin(np.linalg.norm(got.vertices - outline[0], axis=1))
+    np.testing.assert_allclose(np.roll(got.vertices, -shift, axis=0), outline, atol=0.01 * dx)
+    assert got.pieces == 1 and got.lost_area == 0.0
+
+
+def test_track_moves_a_square_by_a_uniform_offset_and_keeps_it_square():
+    """A field rebuilt from the square's inward offset by d (a smaller square) tracked from
+    the old square: the new polygon is the offset square, corners and all."""
+    x, y, pts = lattice(400e-6, 161)
+    dx = x[1] - x[0]
+    old = polygon.square(300e-6, 80, angle=0.3)
+    d = 0.7 * dx
+    new = polygon.square(300e-6 - 2 * d, 80, angle=0.3)
+    eta = dem_to_pf.rebuild(new[None], pts, width=12 * dx, method="signed_distance")[0]
+    got = pf_to_dem.track(eta.reshape(len(y), len(x)), x, y, old, reach=12 * dx)
+    shift = np.argmin(np.linalg.norm(got.vertices - new[0], axis=1))
+    np.testing.assert_allclose(np.roll(got.vertices, -shift, axis=0), new, atol=0.02 * dx)
+
+
+def test_track_falls_back_to_the_contour_when_the_front_is_out_of_reach():
+    """A previous polygon far from the field's front cannot be followed: the contour's
+    outline is returned, the same as extract's."""
+    x, y, pts = lattice(400e-6, 161)
+    dx = x[1] - x[0]
+    grain = polygon.disk(150e-6, 60)
+    eta = dem_to_pf.rebuild(grain[None], pts, width=8 * dx)[0].reshape(len(y), len(x))
+    got = pf_to_dem.track(eta, x, y, polygon.disk(300e-6, 60), reach=8 * dx)
+    np.testing.assert_array_equal(got.vertices, pf_to_dem.extract(eta, x, y, 60).vertices)
+    assert pf_to_dem.track(np.full((161, 161), 0.4), x, y, grain, reach=8 * dx) is None

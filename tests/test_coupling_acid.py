@@ -1,4 +1,5 @@
-"""Acid dissolution on the grain patch: prescribed rate, rounding corners, fixed centroid."""
+"""Acid dissolution on the grain patch: prescribed rate, squares that erode as squares (or
+round, in the old regime), fixed centroid."""
 
 from __future__ import annotations
 
@@ -7,28 +8,65 @@ import pytest
 
 from pfdem.config import PhaseFieldParams
 from pfdem.coupling import acid
+from scipy.spatial.distance import directed_hausdorff
+
 from pfdem.geometry import polygon, sphericity
 
 PARAMS = PhaseFieldParams()
 
 
-def dissolve_iterations(shape, n, gain=1.0, method="signed_distance"):
+def dissolve_iterations(shape, n, gain=1.0, method="signed_distance", tilt=96.0,
+                        extraction="track"):
     ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), PARAMS)
-    e = acid.tilt(PARAMS, 0.5)
+    e = acid.tilt(PARAMS, tilt)
     depth = 0.005 * float(np.sqrt(polygon.area(shape) / np.pi).mean())
     history = [shape]
     for _ in range(n):
-        d = acid.dissolve(history[-1], ctx, PARAMS, e, depth, gain, method)
+        d = acid.dissolve(history[-1], ctx, PARAMS, e, depth, gain, method, extraction)
         history.append(d.shape)
         shifts = d.shift
     return np.stack(history), depth, shifts
 
 
-def test_lone_square_dissolves_at_the_prescribed_rate_and_rounds():
+def erode_square(tilt, extraction, left=0.4, side=420e-6, angle=0.3):
+    """A lone square dissolved with the case's rate control until ``left`` of its area is
+    left: (outline about the original centre, Hausdorff distance to the square of the same
+    area / its side, smallest interior η, iterations)."""
+    shape = polygon.square(side, 80, angle=angle)[None]
+    a0 = float(polygon.area(shape)[0])
+    depth = 0.005 * np.sqrt(a0 / np.pi)
+    ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), PARAMS)
+    e = acid.tilt(PARAMS, tilt)
+    gain, centre, interior, n = 1.0, np.zeros(2), 1.0, 0
+    while polygon.area(shape)[0] > left * a0:
+        before = np.sqrt(polygon.area(shape)[0] / np.pi)
+        d = acid.dissolve(shape, ctx, PARAMS, e, depth, gain, extraction=extraction)
+        shape, centre, interior, n = d.shape, centre + d.shift[0], min(interior, d.interior), n + 1
+        gain = acid.next_gain(gain, depth, before - np.sqrt(d.area[0] / np.pi))
+    outline = shape[0] + centre
+    ideal = polygon.square(np.sqrt(polygon.area(outline)), 4, angle=angle)
+    a, b = polygon.resample(outline, 4000), polygon.resample(ideal, 4000)
+    far = max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0])
+    return outline, far / np.sqrt(polygon.area(outline)), interior, n
+
+
+def test_square_dissolved_to_60_percent_stays_a_square():
+    """The default regime (tilt 96·16h/3, tracked outlines) erodes a 420 µm square to 40 % of
+    its area as uniform erosion would: within 3 % of the side of the square of the same area
+    (measured 1.1 %), its interior at η = 1, in the schedule's 74 iterations. The old regime
+    (tilt 0.5·16h/3, resampled contours) rounds it: 11.9 % measured."""
+    _, far, interior, n = erode_square(96.0, "track")
+    assert far <= 0.03 and interior >= 0.99 and 70 <= n <= 78
+    _, far_old, _, _ = erode_square(0.5, "contour")
+    assert far_old > 0.08
+
+
+def test_lone_square_dissolves_at_the_prescribed_rate_and_the_contour_rounds_it():
     """Equivalent radius falls by the target depth per iteration (within 10 %), the area
-    sphericity rises as the corners round, the centroid stays put."""
+    sphericity rises as the corners round (old regime: low tilt, resampled contours), the
+    centroid stays put."""
     square = polygon.square(450e-6, 80, angle=0.3)[None]
-    history, depth, shift = dissolve_iterations(square, 6)
+    history, depth, shift = dissolve_iterations(square, 6, tilt=0.5, extraction="contour")
     r_eq = np.sqrt(polygon.area(history[:, 0]) / np.pi)
     per_iteration = -np.diff(r_eq) / depth
     assert np.all(np.abs(per_iteration - 1) < 0.10), per_iteration
@@ -60,6 +98,7 @@ def test_gain_corrects_the_interval():
     assert drop == pytest.approx(depth, rel=0.01)
 
 
-def test_tilt_outside_the_stable_range_is_refused():
+@pytest.mark.parametrize("fraction", [0.0, -1.0])
+def test_a_tilt_that_would_not_dissolve_is_refused(fraction):
     with pytest.raises(ValueError, match="tilt fraction"):
-        acid.tilt(PARAMS, 1.2)
+        acid.tilt(PARAMS, fraction)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from pfdem import geometry as geo
+from pfdem.geometry import polygon
 
 
 def _regular(n: int, r: float) -> tuple[float, float, float]:
@@ -245,3 +246,40 @@ def test_monte_carlo_reproducible_and_checked():
         geo.monte_carlo(v, -1.0, seed=1)
     with pytest.raises(ValueError, match="n_points"):
         geo.monte_carlo(v, 1.0, n_points=1, seed=1)
+
+
+def test_redistribute_keeps_corners_and_spreads_the_sides_evenly():
+    """A square whose side vertices have slid along the sides gets them back evenly spaced,
+    its corners untouched and its area exact; a regular polygon without corners is left as
+    it is."""
+    square = polygon.square(2.0, 40, angle=0.2)
+    slid = square.copy()
+    side = square[1] - square[0]
+    slid[1:10] += 0.04 * np.sin(np.arange(1, 10))[:, None] * side  # still on the first side
+    got = polygon.redistribute(slid, corner_turn=0.2)
+    shift = np.argmin(np.linalg.norm(got - square[0], axis=1))
+    np.testing.assert_allclose(np.roll(got, -shift, axis=0), square, atol=1e-12)
+    assert polygon.area(got) == pytest.approx(4.0, rel=1e-12)
+    ngon = polygon.disk(1.0, 30)
+    np.testing.assert_allclose(polygon.redistribute(ngon, corner_turn=0.3), ngon, atol=1e-12)
+    np.testing.assert_allclose(polygon.turning(ngon), 2 * np.pi / 30, rtol=1e-12)
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.3])
+def test_lattice_signed_distance_equals_the_full_one_in_its_band(angle):
+    """The banded lattice distance gives the full signed distance bit for bit within its
+    limit (nodes level with vertices and edges on lattice lines included, angle 0) and ±limit
+    with the right sign beyond it."""
+    from pfdem.geometry import inside
+
+    xs = np.linspace(-3e-4, 3e-4, 61)
+    ys = np.linspace(-3.2e-4, 2.8e-4, 61)
+    X, Y = np.meshgrid(xs, ys)
+    for outline in (polygon.square(3e-4, 40, angle=angle), polygon.disk(2e-4, 30, angle)):
+        full = inside.signed_distance(outline, np.column_stack([X.ravel(), Y.ravel()]))
+        full = full.reshape(X.shape)
+        band = inside.signed_distance_lattice(outline, xs, ys, limit=4e-5)
+        near = np.abs(full) < 4e-5
+        assert near.sum() > 100 and (~near).sum() > 100
+        np.testing.assert_array_equal(band[near], full[near])
+        np.testing.assert_array_equal(band[~near], np.sign(full[~near]) * 4e-5)

@@ -10,10 +10,19 @@ One PFDEM iteration, as in the paper:
 1. every dissolvable grain's η is rebuilt from its polygon on the shared grain patch,
 2. the phase field (acid tilt, no solute: it is evacuated) runs for the interval that lowers
    each equivalent radius by ``size_step``·R̄_d,0 (:mod:`pfdem.coupling.acid`),
-3. the new polygons come from the η = ½ contours (mass = σ·A with σ fixed per grain, inertia
-   σ·J, the centroid shift carried to the world frame); grains below ``min_size`` of their
-   initial equivalent radius are removed (recorded),
+3. the new polygons follow the η = ½ fronts (each polygon moved onto its grain's new front
+   edge by edge, so a square's corners survive; ``extraction: contour`` resamples the contour
+   instead, which rounds them); mass = σ·A with σ fixed per grain, inertia σ·J, the centroid
+   shift carried to the world frame; grains below ``min_size`` of their initial equivalent
+   radius are removed (recorded),
 4. the DEM relaxes the oedometer to equilibrium, and the observables are measured.
+
+The acid energy is e = 96·16h/3 by default (``tilt_fraction``), the original code's e = 32·16h:
+there the front moves by a small fraction of its width per iteration, curvature is a ~1/200
+correction to it and the grain interior stays at η = 1, so a square dissolves as uniform
+erosion would (``benchmarks/square_erosion.py``: a 420 µm square dissolved to 40 % of its area
+is within 1.1 % of its side of the square of the same area, 11.9 % at the former 0.5·16h/3
+with contours).
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
 ``dissolve: false`` is the no-dissolution control: steps 1–3 are skipped (no material
@@ -88,7 +97,13 @@ class Params:
         lt=0.5,
     )
     tilt_fraction: float = param(
-        0.5, "1", "acid energy e / (16h/3), the limit of a stable grain interior", gt=0.0, lt=1.0
+        96.0, "1", "acid energy e / (16h/3), the limit of a stable grain interior (96: the "
+        "original code's e = 32·16h, where squares erode as squares; below 1 curvature rounds "
+        "them)", gt=0.0,
+    )
+    extraction: Literal["track", "contour"] = param(
+        "track", "-", "new outlines: the polygon moved onto the η = ½ front edge by edge "
+        "(keeps corners), or the resampled contour (rounds them a little every iteration)"
     )
     rebuild: Literal["signed_distance", "radial"] = param(
         "signed_distance", "-", "η rebuild profile: true distance, or the paper's radial one"
@@ -247,7 +262,8 @@ def step(state: State, config: Config) -> State:
     e = acid.tilt(pf, p.tilt_fraction)
     before = _r_eq(polygon.area(g.shape[diss]))
     result = acid.dissolve(
-        g.shape[diss], _patch(state.patch_radius, pf), pf, e, depth, state.gain, p.rebuild
+        g.shape[diss], _patch(state.patch_radius, pf), pf, e, depth, state.gain, p.rebuild,
+        p.extraction,
     )
     t_coupling = time.perf_counter()
     shape, position = g.shape.copy(), g.position.copy()
@@ -269,10 +285,9 @@ def step(state: State, config: Config) -> State:
     keep[diss[small | result.gone]] = False
     grains, contacts = _keep(grains, state.contacts, keep)
     t_coupling = time.perf_counter() - t_coupling + result.seconds_coupling
-    gain = state.gain * float(np.clip(depth / achieved, 0.5, 2.0)) if achieved > 0 else state.gain
     return _relaxed(
         state, config, grains, contacts, time=state.time + result.interval,
-        gain=float(np.clip(gain, 0.25, 4.0)),
+        gain=acid.next_gain(state.gain, depth, achieved),
         size_reduction=achieved / _initial_dissolvable_radius(state),
         removed=int((~keep).sum()), lost_area=state.lost_area + float(result.lost_area.sum()),
         wall_time_pf=result.seconds_pf, wall_time_coupling=t_coupling,

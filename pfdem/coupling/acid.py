@@ -28,9 +28,11 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from pfdem import phasefield
 from pfdem.config import PhaseFieldParams
@@ -49,6 +51,7 @@ class Dissolution:
     polar_moment: np.ndarray  # (D,) m⁴
     gone: np.ndarray  # (D,) bool       nothing left above η = ½
     lost_area: np.ndarray  # (D,) m²   detached pieces dropped by the extraction
+    interior: float  # smallest η after the advance more than one width inside the outlines
     interval: float  # s              phase-field time τ
     steps: int  # phase-field steps taken
     seconds_pf: float  # wall-clock time of the phase-field advance
@@ -66,22 +69,47 @@ def patch(max_radius: float, params: PhaseFieldParams) -> phasefield.Context:
 
 
 def tilt(params: PhaseFieldParams, fraction: float) -> float:
-    """Acid energy e = ``fraction``·16h/3 (J/m³): below 16h/3 the grain interior stays stable
-    and the planar front speed is exact."""
-    if not 0.0 < fraction < 1.0:
-        raise ValueError(f"the tilt fraction must be in (0, 1), got {fraction}")
+    """Acid energy e = ``fraction``·16h/3 (J/m³).
+
+    16h/3 is where η = 1 stops being a minimum of f_loc + E_d. Below it the planar front
+    speed is exact, but the curvature term rounds a square's corners at a rate of the order
+    of the tilt's own (at ``fraction`` 0.5 a square dissolved to 60 % has corners of radius
+    0.46 of its half-side). Far above it (the original code's e = 32·16h, ``fraction`` 96)
+    the front moves by a small fraction of its width per iteration and the rebuilt profile
+    keeps the same speed (:func:`rate`), the interior stays at η = 1 within the interval, and
+    curvature is a ~1/200 correction: squares erode as squares.
+    """
+    if not fraction > 0.0:
+        raise ValueError(f"the tilt fraction must be > 0, got {fraction}")
     return fraction * 16.0 * params.barrier_height / 3.0
 
 
 def rate(shape: np.ndarray, params: PhaseFieldParams, e: float) -> np.ndarray:
-    """−dA/dt (m²/s) of outlines ``shape`` (D, V, 2) m under the tilt ``e`` (J/m³)."""
-    speed = -phasefield.front_velocity(
-        params.mobility, params.gradient_coefficient, params.barrier_height, e
-    )
+    """−dA/dt (m²/s) of outlines ``shape`` (D, V, 2) m under the tilt ``e`` (J/m³).
+
+    Beyond e = 16h/3 the travelling-wave speed no longer exists, but for the interval of one
+    iteration the rebuilt profile moves at the same speed: its η = ½ level falls at
+    L·6e·¼ = 1.5·L·e against a slope 1/w_slope, i.e. (3/(2√2))·L·e·√(κ/h), while the profile
+    itself barely changes (measured: 0.99 of the target reduction at fraction 96).
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        speed = -phasefield.front_velocity(
+            params.mobility, params.gradient_coefficient, params.barrier_height, e
+        )
     return (
         speed * polygon.perimeter(shape)
         + 2.0 * math.pi * params.mobility * params.gradient_coefficient
     )
+
+
+def next_gain(gain: float, depth: float, achieved: float) -> float:
+    """The interval's gain for the next iteration from the target ``depth`` and the
+    ``achieved`` mean drop of the equivalent radius (m) of this one: corrected by their ratio
+    (at most ×2 a step), kept within [¼, 4]."""
+    if achieved <= 0:
+        return gain
+    return float(np.clip(gain * np.clip(depth / achieved, 0.5, 2.0), 0.25, 4.0))
 
 
 def dissolve(
@@ -92,6 +120,7 @@ def dissolve(
     depth: float,
     gain: float = 1.0,
     method: str = "signed_distance",
+    extraction: str = "track",
 ) -> Dissolution:
     """Dissolve D grains until their equivalent radii have dropped by ``depth`` (m) on average.
 
@@ -110,7 +139,13 @@ def dissolve(
         to the rays (faces and corners of a square), relaxes, and then lags the prescribed
         rate (measured: 13 % short on a square, 2.6 % on a disk); "signed_distance" keeps the
         equilibrium width everywhere (within 2 % on both).
+    extraction : how the new outlines are read from the fields: "track" moves each polygon
+        onto the new front edge by edge, keeping its corners (:func:`pfdem.coupling.pf_to_dem.
+        track`); "contour" resamples the η = ½ contour, which rounds corners a little at every
+        iteration (:func:`pfdem.coupling.pf_to_dem.extract`).
     """
+    if extraction not in ("track", "contour"):
+        raise ValueError(f"extraction {extraction!r} unknown; use 'track' or 'contour'")
     shape = np.asarray(shape, dtype=float)
     area0 = polygon.area(shape)
     r_eq = np.sqrt(area0 / np.pi)
@@ -118,7 +153,7 @@ def dissolve(
     interval = gain * float(target.sum() / rate(shape, params, e).sum())
     width = phasefield.cosine_width(params.gradient_coefficient, params.barrier_height)
     started = time.perf_counter()
-    eta = dem_to_pf.rebuild(shape, ctx.x, width, method)
+    eta = dem_to_pf.rebuild(shape, ctx.x, width, method, lattice=(ctx.xs, ctx.ys))
     fields = Fields(eta=eta, c=np.zeros(len(ctx.x)), owner=np.arange(len(shape)))
     rebuilt = time.perf_counter()
     fields, diagnostics = phasefield.advance(
@@ -126,6 +161,10 @@ def dissolve(
     )
     advanced = time.perf_counter()
     ny, nx = ctx.shape
+    # nodes farther than one width inside the η = 1 core of the rebuild: the interior
+    reach = 2 * math.ceil(width / (ctx.xs[1] - ctx.xs[0])) + 1
+    core = ndimage.minimum_filter(eta.reshape(-1, ny, nx), size=(1, reach, reach)) == 1.0
+    interior = fields.eta.reshape(-1, ny, nx)[core]
     n_vertices = shape.shape[1]
     new_shape = np.zeros_like(shape)
     shift = np.zeros((len(shape), 2))
@@ -134,7 +173,11 @@ def dissolve(
     lost = np.zeros(len(shape))
     gone = np.zeros(len(shape), dtype=bool)
     for d, field in enumerate(fields.eta):
-        outline = pf_to_dem.extract(field.reshape(ny, nx), ctx.xs, ctx.ys, n_vertices)
+        image = field.reshape(ny, nx)
+        if extraction == "track":
+            outline = pf_to_dem.track(image, ctx.xs, ctx.ys, shape[d], width)
+        else:
+            outline = pf_to_dem.extract(image, ctx.xs, ctx.ys, n_vertices)
         if outline is None:
             gone[d] = True
             continue
@@ -144,6 +187,7 @@ def dissolve(
     seconds_pf = advanced - rebuilt
     seconds_coupling = rebuilt - started + time.perf_counter() - advanced
     return Dissolution(
-        new_shape, shift, area, moment, gone, lost, interval, len(diagnostics.dt), seconds_pf,
-        seconds_coupling,
+        new_shape, shift, area, moment, gone, lost,
+        float(interior.min()) if interior.size else 1.0, interval, len(diagnostics.dt),
+        seconds_pf, seconds_coupling,
     )

@@ -191,6 +191,16 @@ def square(
     return rotate(side[..., None, None] * unit, angle)
 
 
+def turning(vertices: np.ndarray) -> np.ndarray:
+    """Exterior angle (rad, positive where a counter-clockwise outline turns left) at every
+    vertex of polygons ``(..., V, 2)`` m, ``(..., V)``."""
+    v = np.asarray(vertices, dtype=float)
+    before = v - np.roll(v, 1, axis=-2)
+    after = np.roll(v, -1, axis=-2) - v
+    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
+    return np.arctan2(cross, (before * after).sum(axis=-1))
+
+
 def resample(contour: np.ndarray, n_vertices: int) -> np.ndarray:
     """Resample one closed contour ``(M, 2)`` m to ``n_vertices`` points evenly spaced by arc
     length, counter-clockwise, starting at the point of smallest polar angle about its
@@ -213,3 +223,37 @@ def resample(contour: np.ndarray, n_vertices: int) -> np.ndarray:
     x = np.interp(targets, s, closed[:, 0])
     y = np.interp(targets, s, closed[:, 1])
     return np.stack([x, y], axis=-1)
+
+
+def redistribute(vertices: np.ndarray, corner_turn: float) -> np.ndarray:
+    """Spread the vertices of one polygon ``(V, 2)`` m evenly by arc length between its
+    corners, keeping every corner where it is.
+
+    Corners are the vertices turning by at least ``corner_turn`` rad; each run of the outline
+    between two corners gets a share of the other vertices in proportion to its length, so
+    straight sides stay exactly straight and sharp corners stay sharp. Without corners the
+    vertices are spread along the whole outline from vertex 0.
+    """
+    v = np.asarray(vertices, dtype=float)
+    n = len(v)
+    corners = np.flatnonzero(np.abs(turning(v)) >= corner_turn)
+    if len(corners) == 0:
+        corners = np.array([0])
+    if len(corners) == n:
+        return v.copy()
+    closed = np.vstack([v, v[:1]])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(closed, axis=0), axis=1))])
+    start = s[corners]
+    length = np.diff(np.append(start, start[0] + s[-1]))
+    share = (n - len(corners)) * length / length.sum()
+    count = np.floor(share).astype(int)
+    extra = n - len(corners) - count.sum()
+    count[np.argsort(count - share, kind="stable")[:extra]] += 1
+    targets = np.concatenate(
+        [a + ell * np.arange(k + 1) / (k + 1) for a, ell, k in zip(start, length, count)]
+    )
+    targets = np.mod(targets, s[-1])
+    return np.stack(
+        [np.interp(targets, s, closed[:, 0]), np.interp(targets, s, closed[:, 1])], axis=-1
+    )
+
