@@ -11,7 +11,7 @@ import pytest
 
 from pfdem import dem
 from pfdem.config import DEMParams, MaterialParams
-from pfdem.dem import sample
+from pfdem.dem import engine, kernels, sample
 from pfdem.dem.laws import effective_moduli
 from pfdem.geometry import polygon
 from pfdem.state import Contacts, Walls
@@ -274,3 +274,66 @@ def test_step_cap_warns_and_flags_not_converged():
         s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=10)
     assert not s.converged and s.steps == 10
     assert any("not converged" in str(w.message) for w in caught)
+
+
+def _ring(n, spacing):
+    """n disks of radius R at rest on a circle, ``spacing`` R between neighbouring centres."""
+    angle = 2 * np.pi * np.arange(n) / n
+    ring = n * spacing * R / (2 * np.pi)
+    pos = ring * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    return dem.disks(pos, np.full(n, R), SIGMA, np.zeros(n, int))
+
+
+def test_pair_limit_is_the_packing_bound_of_the_size_ratio():
+    """π(3ρ_max + skin)²/A_min times the margin: 19 for equal disks (skin 0.1 R), 4× as many
+    when the smallest grain has half the radius, never more than G − 1."""
+    g = _ring(40, 3.0)
+    assert engine.pair_limit(g, 0.1 * R) == 19
+    many = _ring(100, 3.0)
+    small = dataclasses.replace(many, radius=np.where(np.arange(100) == 7, R / 2, R))
+    assert engine.pair_limit(small, 0.1 * R) == int(2 * 3.1**2 * 4)
+    assert engine.pair_limit(_ring(8, 3.0), 0.1 * R) == 7
+    outline = polygon.square(np.full(40, 2 * R), 4, np.zeros(40)) + g.position[:, None]
+    square = dem.polygons(outline, SIGMA, np.zeros(40, int))
+    assert engine.pair_limit(square, 0.0) == int(2 * np.pi * (3 * np.sqrt(2) * R) ** 2 / (2 * R) ** 2)
+
+
+def test_grains_piled_by_one_step_are_an_error_naming_grain_and_step():
+    """40 disks on a ring thrown at its centre, landing within 0.4 R of it in one step: at the
+    Verlet build of step 2 every disk has 39 neighbours, more than the 19 of equal disks →
+    one-line DEMError naming grain 0 and step 2; the pair list never holds more than 19 per
+    grain."""
+    g = _ring(40, 3.0)
+    params = DEMParams(gravity=(0.0, 0.0))
+    dt = dem.time_step(g, MAT, params)[0]
+    g = dataclasses.replace(g, velocity=-0.99 * g.position / dt)
+    with pytest.raises(dem.DEMError, match=r"^grain 0 has 39 neighbours at step 2 of the "
+                       r"stage, more than the 19 a packing .* load is too large") as err:  # fmt: skip
+        dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, 5)
+    assert "\n" not in str(err.value)
+
+
+def test_grains_piled_in_the_input_are_an_error_naming_the_grain():
+    """40 disks within 0.4 R of one point: found by the input check, before any step (the
+    limit without skin: 18)."""
+    g = _ring(40, 3.0)
+    g = dataclasses.replace(g, position=0.01 * g.position)
+    with pytest.raises(dem.DEMError, match=r"^grain 0 overlaps 39 grains, more than the 18 "):
+        dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+
+
+@pytest.mark.parametrize("far", [1e3, 1e300, -1e300])
+def test_verlet_grid_stays_bounded_with_a_grain_flung_far_away(far):
+    """A grain 1e300 m away asked for ~1e600 cells of 2R: the grid stays within
+    CELLS_PER_GRAIN cells a grain and finds the same pairs as without that grain."""
+    g = _ring(40, 2.02)
+    pos = np.array(g.position)
+    rb = np.full(40, R)
+    e = np.zeros(0, np.int64)
+    empty = (e, e, np.zeros(0), np.zeros((0, 2)), e, e, e, np.zeros(0), e, np.zeros(0))
+    near = kernels.build_pairs(pos[1:], rb[1:], 0.1 * R, 39, *empty)
+    pos[0] = [far, -far]
+    built = kernels.build_pairs(pos, rb, 0.1 * R, 39, *empty)
+    assert built[10] == -1 and built[0].shape[0] == near[0].shape[0] == 38
+    np.testing.assert_array_equal(built[0], near[0] + 1)
+    np.testing.assert_array_equal(built[1], near[1] + 1)

@@ -148,6 +148,35 @@ PARALLEL_GRAINS = 1000
 
 FLAT_TURN = 0.02  # rad: a run of vertices turning by less than this in all is one face
 
+# the Verlet neighbours a grain may have, as a multiple of the most that fit (pair_limit): the
+# bodies of touching grains overlap at their contacts, and bodies that cover half of every
+# grain with overlaps are far past any state the contact law holds (overlap_limit is 0.2 of a
+# radius, a contact's overlap a percent of it under load)
+PACKING_MARGIN = 2.0
+
+
+def pair_limit(grains: Grains, skin: float) -> int:
+    """Most Verlet neighbours (grain pairs closer than ``skin``, m, between bounding circles)
+    one grain can have in a valid state of these grains, at most G − 1.
+
+    A neighbour b of a grain a has its centre within ρ_a + ρ_b + skin of a's centre and its
+    body within ρ_b of its own (ρ the bounding radius), so the bodies of all of a's neighbours
+    lie in the disk of radius 3·ρ_max + skin about a's centre. Bodies do not overlap but at
+    their contacts, so there are at most π(3·ρ_max + skin)²/A_min of them, A_min the area of
+    the smallest grain: as many of the smallest grains as the area around the largest holds,
+    set by the size ratio of the sample. PACKING_MARGIN times that. Equal disks: 19 (a disk
+    touches 6); the paper's acid sample of disks and squares (radii 280–420 µm, sides
+    340–500 µm): 90 (the disks it is made from: 57).
+    """
+    outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
+    rho = np.where(grains.tag == DISK, grains.radius, outline)
+    x, y = grains.shape[..., 0], grains.shape[..., 1]
+    polygon = 0.5 * np.abs((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(-1))
+    area = np.where(grains.tag == DISK, np.pi * grains.radius**2, polygon)
+    with np.errstate(divide="ignore"):
+        fit = PACKING_MARGIN * np.pi * (3.0 * rho.max() + skin) ** 2 / area.min()
+    return int(min(fit + 1e-9, grains.count - 1))  # a whole bound (18: disks, no skin) stays
+
 
 def _longest_face(shape: np.ndarray) -> np.ndarray:
     """Longest face (m) of each of the (G, V, 2) outlines: the longest chord between two
@@ -189,6 +218,7 @@ class _Work:
         prm[kernels.SMOOTH] = dem.contact_smoothing
         prm[kernels.SMOOTH_D] = dem.overlap_smoothing
         prm[kernels.TURN] = 1.0 if dem.rotation == "free" else 0.0
+        prm[kernels.PAIR_LIMIT] = pair_limit(grains, prm[kernels.SKIN])
         self.prm = prm
         self.shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(self.shape, -1, axis=1) - self.shape
@@ -262,10 +292,17 @@ class _Work:
             True, tr.kinetic, tr.rotational, tr.elastic, tr.wall_force, tr.wall_offset,
             tr.unbalanced,
         )  # fmt: skip
-        status, step, grain, builds = out[:4]
+        status, step, grain, pairs, builds = out[:5]
         (self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
-         self.pdel, self.pwin, self.pgap, self.pfn, self.ppt) = out[4:]  # fmt: skip
+         self.pdel, self.pwin, self.pgap, self.pfn, self.ppt) = out[5:]  # fmt: skip
         self.rebuilds += builds
+        if status == kernels.TOO_MANY_PAIRS:
+            raise DEMError(
+                f"grain {int(self.grains.ident[grain])} has {pairs} neighbours at step "
+                f"{self.steps + step + 1} of the stage, more than the "
+                f"{int(self.prm[kernels.PAIR_LIMIT])} a packing of these sizes allows: the "
+                f"time step or the load is too large (dt = {self.prm[kernels.DT]:.3e} s)"
+            )
         if status == kernels.NOT_FINITE:
             ident = int(self.grains.ident[grain])
             raise DEMError(
@@ -338,11 +375,22 @@ def _pair_key(i: np.ndarray, j: np.ndarray, count: int) -> np.ndarray:
 
 
 def overlaps(grains: Grains, walls: Walls) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """All overlapping pairs of the state as (i, j, δ) arrays; j < 0 is the wall −1−j."""
+    """All overlapping pairs of the state as (i, j, δ) arrays; j < 0 is the wall −1−j.
+
+    A grain whose bounding circle overlaps more others than :func:`pair_limit` allows is a
+    DEMError (grains piled onto each other), found before the pairs are listed."""
     w = _Work(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 0.0)
-    return kernels.overlaps(
-        w.shape, w.enorm, w.corner, w.tag, w.radius, w.rbound, w.pos, w.ang, w.wnorm, w.woff
-    )
+    limit = pair_limit(grains, 0.0)
+    i, j, delta, worst, pairs = kernels.overlaps(
+        w.shape, w.enorm, w.corner, w.tag, w.radius, w.rbound, w.pos, w.ang, w.wnorm, w.woff,
+        limit,
+    )  # fmt: skip
+    if worst >= 0:
+        raise DEMError(
+            f"grain {int(grains.ident[worst])} overlaps {pairs} grains, more than the {limit} "
+            f"a packing of these sizes allows: grains are piled onto each other"
+        )
+    return i, j, delta
 
 
 def time_step(grains: Grains, material: MaterialParams, dem: DEMParams) -> tuple[float, float]:

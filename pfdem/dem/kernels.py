@@ -69,15 +69,21 @@ DISK = 0  # must equal pfdem.state.DISK
 
 # slots of the parameter vector ``prm``
 (DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D,
- TURN) = range(15)  # TURN: 1 if grains rotate, 0 if rotation is blocked
-N_PRM = 15
+ TURN, PAIR_LIMIT) = range(16)  # TURN: 1 if grains rotate, 0 if rotation is blocked;
+N_PRM = 16  # PAIR_LIMIT: most Verlet neighbours of one grain (pfdem.dem.engine.pair_limit)
+
+# cells of the Verlet grid per grain, at most: a sample fills about one cell per grain (cells
+# are 2·the largest bounding radius + skin wide), a loose one a few; only grains flung far
+# from the others ask for more, and then the last row and column take in everything beyond
+# (cells wider than needed find the same pairs), so the grid never outgrows the sample
+CELLS_PER_GRAIN = 16
 
 # exterior angle (rad) above which a corner is sharp: the common-plane search then keeps
 # three candidate edges per grain (an 80-gon turns by 0.079 at each vertex, a square by π/2)
 SHARP_TURN = 0.3
 
 # status codes returned by :func:`advance`
-OK, NOT_FINITE = 0, 1
+OK, NOT_FINITE, TOO_MANY_PAIRS = 0, 1, 2
 
 # numpy's error model: a division by zero gives inf/NaN (caught by the finiteness check of
 # :func:`advance`) instead of a test before every division
@@ -544,26 +550,38 @@ def _rocking(delta, rstar, mstar, ystar, damp, spread):
 
 @_compiled
 def build_pairs(
-    pos, rbound, skin, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del, old_win,
-    old_gap,
+    pos, rbound, skin, limit, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del,
+    old_win, old_gap,
 ):  # fmt: skip
     """Verlet list: pairs i < j whose bounding circles are closer than the skin.
 
-    A cell list (cells ≥ the largest bounding diameter + skin) finds the candidates; pairs are
-    sorted by key and the history of pairs already present in the old list is carried over
-    (tangential spring, normal, supports, active flag, overlap and kept plane).
+    A cell list (cells ≥ the largest bounding diameter + skin, at most CELLS_PER_GRAIN per
+    grain) finds the candidates; pairs are sorted by key and the history of pairs already
+    present in the old list is carried over (tangential spring, normal, supports, active flag,
+    overlap and kept plane). No grain may have more than ``limit`` pairs: the list then stops
+    growing (the grains are still counted) and comes back empty with the grain that has the
+    most pairs and their number, otherwise with (−1, 0).
     """
     g = pos.shape[0]
     reach = 2.0 * rbound.max() + skin
     x0, y0 = pos[:, 0].min(), pos[:, 1].min()
-    nx = max(1, int((pos[:, 0].max() - x0) / reach) + 1)
-    ny = max(1, int((pos[:, 1].max() - y0) / reach) + 1)
+    cells = CELLS_PER_GRAIN * g
+    nx = int(min((pos[:, 0].max() - x0) / reach, cells)) + 1
+    ny = int(min((pos[:, 1].max() - y0) / reach, cells)) + 1
+    while nx * ny > cells:  # the last column (row) takes in the rest
+        if nx >= ny:
+            nx = max(1, nx // 2)
+        else:
+            ny = max(1, ny // 2)
     cell = np.empty(g, np.int64)
     for a in range(g):
-        cell[a] = int((pos[a, 0] - x0) / reach) + nx * int((pos[a, 1] - y0) / reach)
+        cx = int(min((pos[a, 0] - x0) / reach, nx - 1))
+        cell[a] = cx + nx * int(min((pos[a, 1] - y0) / reach, ny - 1))
     order = np.argsort(cell)
     start = np.searchsorted(cell[order], np.arange(nx * ny + 1))
     keys = []
+    count = np.zeros(g, np.int64)
+    full = False
     for a in range(g):
         cxa, cya = cell[a] % nx, cell[a] // nx
         for oy in range(max(0, cya - 1), min(ny, cya + 2)):
@@ -576,8 +594,15 @@ def build_pairs(
                     dx, dy = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1]
                     r = rbound[a] + rbound[b] + skin
                     if dx * dx + dy * dy < r * r:
-                        keys.append(a * g + b)
-    key = np.sort(np.array(keys, dtype=np.int64)) if len(keys) else np.zeros(0, np.int64)
+                        count[a] += 1
+                        count[b] += 1
+                        full = full or count[a] > limit or count[b] > limit
+                        if not full:
+                            keys.append(a * g + b)
+    worst = int(np.argmax(count)) if full else -1
+    key = np.zeros(0, np.int64)
+    if len(keys) and not full:
+        key = np.sort(np.array(keys, dtype=np.int64))
     p = key.shape[0]
     pi, pj = key // g, key % g
     ft, nrm, dl = np.zeros(p), np.zeros((p, 2)), np.zeros(p)
@@ -592,7 +617,7 @@ def build_pairs(
             ft[m], nrm[m, 0], nrm[m, 1] = old_ft[q], old_n[q, 0], old_n[q, 1]
             ka[m], kb[m], act[m], dl[m] = old_ka[q], old_kb[q], old_act[q], old_del[q]
             win[m], gap[m] = old_win[q], old_gap[q]
-    return pi, pj, ft, nrm, ka, kb, act, dl, win, gap
+    return pi, pj, ft, nrm, ka, kb, act, dl, win, gap, worst, count[worst] if full else 0
 
 
 @_compiled
@@ -831,9 +856,11 @@ def advance(
     flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair);
     ``pwin``, ``pgap`` are the kept planes of :func:`polygon_pair`.
 
-    Returns (status, step, grain, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
-    pfn, ppt);
-    status NOT_FINITE names the first step and grain whose state stopped being finite.
+    Returns (status, step, grain, pairs, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin,
+    pgap, pfn, ppt);
+    status NOT_FINITE names the first step and grain whose state stopped being finite,
+    TOO_MANY_PAIRS the step and the grain whose Verlet neighbours (``pairs`` of them) exceed
+    ``prm[PAIR_LIMIT]`` (the pair arrays then come back empty).
     """
     g, nw = pos.shape[0], woff.shape[0]
     dt = prm[DT]
@@ -852,10 +879,15 @@ def advance(
     half_skin2 = 0.25 * prm[SKIN] * prm[SKIN]
     for step in range(n_steps):
         if rebuild:
-            pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap = build_pairs(
-                pos, rbound, prm[SKIN], pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap
-            )
+            pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, worst, most = build_pairs(
+                pos, rbound, prm[SKIN], int(prm[PAIR_LIMIT]),
+                pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
+            )  # fmt: skip
             npair = pi.shape[0]
+            if worst >= 0:
+                pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
+                return (TOO_MANY_PAIRS, step, worst, most, builds,
+                        pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
             pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
             out = np.zeros((npair, 7))
             pos_built[:, :] = pos
@@ -918,7 +950,7 @@ def advance(
         for a in range(g):
             if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
                     and math.isfinite(ang[a])):  # fmt: skip
-                return (NOT_FINITE, step, a, builds,
+                return (NOT_FINITE, step, a, 0, builds,
                         pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
             net_force += grain[a, 2]
             kinetic += grain[a, 0]
@@ -929,18 +961,22 @@ def advance(
         tr_unb[step] = (
             net_force * contact_count / (g * contact_force) if contact_force > 0.0 else np.inf
         )
-    return OK, n_steps, -1, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt
+    return OK, n_steps, -1, 0, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt
 
 
 @_compiled
-def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
-    """(i, j, δ) of every overlapping grain pair and grain–wall pair (j = −1 − wall)."""
+def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff, limit):
+    """(i, j, δ, worst, pairs): every overlapping grain pair and grain–wall pair (j = −1 −
+    wall); or, when a grain's bounding circle overlaps more than ``limit`` others, none and
+    the grain with the most of them (``worst``, else −1) and their number."""
     g = pos.shape[0]
     work = np.empty((14 + shape.shape[1], 8))
     e = np.zeros(0, np.int64)
-    built = build_pairs(pos, rbound, 0.0, e, e, np.zeros(0), np.zeros((0, 2)), e, e, e,
+    built = build_pairs(pos, rbound, 0.0, limit, e, e, np.zeros(0), np.zeros((0, 2)), e, e, e,
                         np.zeros(0), e, np.zeros(0))  # fmt: skip
     pi, pj = built[0], built[1]
+    if built[10] >= 0:
+        return e, e, np.zeros(0), built[10], built[11]
     oi, oj, od = [], [], []
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
@@ -975,4 +1011,4 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff):
                 oi.append(a)
                 oj.append(-1 - w)
                 od.append(delta)
-    return np.array(oi, np.int64), np.array(oj, np.int64), np.array(od, np.float64)
+    return np.array(oi, np.int64), np.array(oj, np.int64), np.array(od, np.float64), -1, 0
