@@ -86,7 +86,6 @@ class Diagnostics:
     solute_integral: float  # m²  ∫c
     total_integral: float  # m²  Σ∫η_j + ∫c (conserved in mode pressure_solution)
     mass_drift: float  # 1  relative change of total_integral over the interval
-    free_energy: float  # J/m  ∫(f_loc + E_d + κ/2 Σ|∇η_j|²) per unit thickness
     probe_energy: np.ndarray  # (Q,) J/m³  E_d at the probe points
     probe_mechanical: np.ndarray  # (Q,) J/m³  Σ_j e_j η_j²(3−2η_j)
     probe_chemical: np.ndarray  # (Q,) J/m³  χ c Σ_j η_j²(3−2η_j)
@@ -308,9 +307,6 @@ def _diagnostics(fields, sources, ctx, params, record, rejected, total0) -> Diag
     c_int = float(ctx.mass @ c) if solute else 0.0
     total = float(eta_int.sum() + c_int)
     e_d, mech, chem = energies(fields, sources, params)
-    h, kappa = params.barrier_height, params.gradient_coefficient
-    f_loc = 16.0 * h * (eta * eta * (1.0 - eta) ** 2).sum(axis=0)
-    gradient = 0.5 * kappa * float(np.einsum("jn,jn->", eta, (ctx.stiffness @ eta.T).T))
     return Diagnostics(
         time=np.array(record["time"]),
         dt=np.array(record["dt"]),
@@ -322,7 +318,6 @@ def _diagnostics(fields, sources, ctx, params, record, rejected, total0) -> Diag
         solute_integral=c_int,
         total_integral=total,
         mass_drift=(total - total0) / total0 if total0 != 0.0 else total - total0,
-        free_energy=float(ctx.mass @ (f_loc + e_d)) + gradient,
         probe_energy=ctx.probes @ e_d,
         probe_mechanical=ctx.probes @ mech,
         probe_chemical=ctx.probes @ chem,
