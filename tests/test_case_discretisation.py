@@ -9,6 +9,7 @@ from scipy import stats
 
 from pfdem.cases import discretisation
 from pfdem.cli import resolve
+from pfdem.config import ConfigError
 from pfdem.geometry import polygon
 
 R = 350e-6
@@ -105,5 +106,5 @@ def test_overlap_study_iterates_over_every_n_and_overlap():
 
 
 def test_empty_vertex_list_is_an_input_error():
-    with pytest.raises(ValueError, match="sample_vertices"):
+    with pytest.raises(ConfigError, match="sample_vertices"):
         discretisation.build(_sample_config(**{"case_params.sample_vertices": "[]"}))

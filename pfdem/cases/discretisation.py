@@ -34,7 +34,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.cases import oedometer
-from pfdem.config import Config, param
+from pfdem.config import Config, ConfigError, param
 from pfdem.dem import sample
 from pfdem.dem.walls import BOTTOM, box
 from pfdem.dem.walls import oedometer as oedometer_box
@@ -127,12 +127,12 @@ def _radius(p: Params) -> float:
 
 def _check(p: Params) -> None:
     if len(p.radii) != len(p.fractions):
-        raise ValueError("case_params.radii and case_params.fractions need the same length")
+        raise ConfigError("case_params.radii and case_params.fractions need the same length")
     vertices = p.overlap_vertices if p.study == "overlap" else p.sample_vertices
     if not vertices:
-        raise ValueError(f"case_params.{p.study}_vertices is empty")
+        raise ConfigError(f"case_params.{p.study}_vertices is empty")
     if p.study == "overlap" and not p.overlaps:
-        raise ValueError("case_params.overlaps is empty")
+        raise ConfigError("case_params.overlaps is empty")
 
 
 def overlap_test(

@@ -31,7 +31,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.cases import oedometer
-from pfdem.config import Config, param
+from pfdem.config import Config, ConfigError, param
 from pfdem.dem import sample
 from pfdem.dem.walls import box
 from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
@@ -92,7 +92,7 @@ def build(config: Config) -> State:
     """Generate and load the disks, draw the dissolvable ones, relax with friction."""
     p = config.case_params
     if len(p.radii) != len(p.fractions):
-        raise ValueError("case_params.radii and case_params.fractions need the same length")
+        raise ConfigError("case_params.radii and case_params.fractions need the same length")
     rng = np.random.default_rng([config.run.seed, 0])
     t0 = time.perf_counter()
     made = sample.generate(

@@ -54,7 +54,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.cases import oedometer
-from pfdem.config import Config, PhaseFieldParams, param
+from pfdem.config import Config, ConfigError, PhaseFieldParams, param
 from pfdem.coupling import acid
 from pfdem.dem import sample
 from pfdem.dem.walls import box
@@ -176,14 +176,14 @@ def build(config: Config) -> State:
     """Generate the sample (paper procedure) and relax it with friction."""
     p = config.case_params
     if config.phasefield.mode != "acid":
-        raise ValueError("oedometer_acid needs phasefield.mode: acid")
+        raise ConfigError("oedometer_acid needs phasefield.mode: acid")
     sizes = p.square_sides if p.dissolvable_shape == "square" else p.disk_radii
     psds = (("radii", p.radii, p.fractions), ("dissolvable", sizes, p.dissolvable_fractions))
     for name, a, b in psds:
         if len(a) != len(b):
-            raise ValueError(f"case_params: the {name} sizes and fractions need the same length")
+            raise ConfigError(f"case_params: the {name} sizes and fractions need the same length")
     if p.dissolvable_shape == "square" and p.vertices % 4:
-        raise ValueError(f"case_params.vertices = {p.vertices}: squares need a multiple of 4")
+        raise ConfigError(f"case_params.vertices = {p.vertices}: squares need a multiple of 4")
     rng = np.random.default_rng([config.run.seed, 0])
     t0 = time.perf_counter()
     made = sample.generate(
