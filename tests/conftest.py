@@ -1,4 +1,4 @@
-"""Shared fixtures: read-only arrays, the command line, kill-and-resume."""
+"""Shared fixtures: read-only arrays, the command line, kill-and-resume, checkpoint edits."""
 
 from __future__ import annotations
 
@@ -64,6 +64,15 @@ def assert_same_records(a, b) -> None:
     for name in a.data_vars:
         if name not in WALL_CLOCK:
             np.testing.assert_array_equal(a[name].values, b[name].values, err_msg=name)
+
+
+def rewrite_member(path: Path, key: str, value) -> None:
+    """Replace (or add) one member of a checkpoint, keeping the others and the metadata."""
+    with np.load(path, allow_pickle=False) as archive:
+        members = {k: archive[k] for k in archive.files}
+    members[key] = np.asarray(value)
+    with open(path, "wb") as fh:
+        np.savez(fh, **members)
 
 
 def iterate(case, config, n: int) -> list:

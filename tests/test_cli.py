@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from conftest import assert_same_records, kill_and_resume, pfdem
+from conftest import assert_same_records, kill_and_resume, pfdem, rewrite_member
 
 from pfdem import cli
 from pfdem.io import netcdf
@@ -214,3 +214,32 @@ def test_checkpoints_are_never_shared_or_silently_replaced(tmp_path, tiny_config
         done = pfdem("run", str(tiny_config), "-o", str(run), "--force", check=False)
         assert done.returncode == 2 and "another pfdem process is writing" in done.stderr
     pfdem("run", str(tiny_config), "-o", str(run), "--force", "-q")
+
+
+def test_resume_from_a_checkpoint_with_a_bad_member_is_a_one_line_error(tmp_path, tiny_config):
+    """A checkpoint whose grains.position is (G, 3), whose grains.mass has one grain too
+    few, or whose grains.kind holds reals: 'pfdem resume' names the member, the shape or
+    kind found and the one expected, in one line."""
+    import numpy as np
+
+    run = tmp_path / "r.nc"
+    pfdem("run", str(tiny_config), "-o", str(run), "-q")
+    ckpt = cli.checkpoint_path(run)
+    good = ckpt.read_bytes()
+    with np.load(ckpt) as archive:
+        g = archive["state.grains.mass"].shape[0]
+        kind = archive["state.grains.kind"]
+    for key, value, message in (
+        ("state.grains.position", np.zeros((g, 3)),
+         f"has shape ({g}, 3), expected ({g}, 2) = (G, 2)"),
+        ("state.grains.mass", np.ones(g - 1),
+         f"has shape ({g - 1},), expected ({g},) = (G,): G = {g} in the other members of "
+         f"'state.grains'"),
+        ("state.grains.kind", kind.astype(float), f"has shape ({g},) of float64, expected (G,) "
+         "of int"),
+    ):  # fmt: skip
+        ckpt.write_bytes(good)
+        rewrite_member(ckpt, key, value)
+        done = pfdem("resume", str(run), check=False)
+        assert done.returncode == 2, done.stderr
+        assert done.stderr == f"pfdem: error: checkpoint member '{key}' {message}\n"

@@ -10,8 +10,11 @@ import textwrap
 
 import numpy as np
 import pytest
+from conftest import rewrite_member
 
+from pfdem.dem import disks
 from pfdem.io import checkpoint, netcdf, schema
+from pfdem.state import Contacts, Grains
 
 
 def make_run(path, n_grains=3):
@@ -157,3 +160,64 @@ def test_checkpoint_reads_only_the_members_its_state_names(tmp_path, monkeypatch
     (tmp_path / "x.npz").write_text("not a zip")
     with pytest.raises(ValueError, match="is not a readable checkpoint"):
         checkpoint.load(tmp_path / "x.npz", S)
+
+
+@dataclasses.dataclass(frozen=True, slots=True)
+class Packing:
+    iteration: int
+    grains: Grains
+    contacts: Contacts
+
+
+def _packing() -> Packing:
+    pos = np.stack([np.arange(5) * 3e-3, np.zeros(5)], axis=1)
+    grains = disks(pos, np.full(5, 1e-3), 1.0, np.array([0, 1, 0, 1, 0]), n_vertices=8)
+    contacts = Contacts(np.array([0, 1]), np.array([1, -1]), np.ones((2, 2)), np.zeros((2, 2)),
+                        np.ones(2), np.zeros(2), np.ones(2))  # fmt: skip
+    return Packing(3, grains, contacts)
+
+
+BAD_MEMBERS = [
+    ("state.grains.position", np.zeros((5, 3)),
+     "member 'state.grains.position' has shape (5, 3), expected (5, 2) = (G, 2)"),
+    ("state.grains.position", np.zeros(10),
+     "member 'state.grains.position' has shape (10,), expected (5, 2) = (G, 2)"),
+    ("state.grains.mass", np.ones(4),
+     "member 'state.grains.mass' has shape (4,), expected (5,) = (G,): G = 5 in the other "
+     "members of 'state.grains'"),
+    ("state.contacts.j", np.array([1, -1, 2]),
+     "member 'state.contacts.j' has shape (3,), expected (2,) = (C,): C = 2 in the other "
+     "members of 'state.contacts'"),
+    ("state.grains.kind", np.array([0.0, 1.0, 0.0, 1.0, 0.0]),
+     "member 'state.grains.kind' has shape (5,) of float64, expected (G,) of int"),
+    ("state.grains.position", np.array([["a", "b"]] * 5),
+     "member 'state.grains.position' has shape (5, 2) of <U1, expected (G, 2) of real"),
+    ("state.iteration", np.array([3, 4]),
+     "member 'state.iteration' has shape (2,) of int64, expected one int"),
+    ("state.iteration", np.array(3.5), "member 'state.iteration' has shape () of float64"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("key, value, message", BAD_MEMBERS)
+def test_checkpoint_member_of_another_shape_or_kind_is_a_one_line_error(tmp_path, key, value,
+                                                                       message):
+    """Shapes and kinds from the fields' comments ((G, 2) m, (G,) int ...): a member of
+    another number of dimensions, another fixed size, another length than the other members
+    of its dataclass, or another kind is named with what it has and what was expected."""
+    path = tmp_path / "c.npz"
+    checkpoint.save(path, _packing(), config="x")
+    rewrite_member(path, key, value)
+    with pytest.raises(checkpoint.CheckpointError) as err:
+        checkpoint.load(path, Packing)
+    assert message in str(err.value) and "\n" not in str(err.value)
+    assert isinstance(err.value, ValueError)  # what the command line prints in one line
+
+
+def test_checkpoint_sizes_are_the_states_own(tmp_path):
+    """Sizes come from the state, not from a table: 7 vertices a grain and no contacts load."""
+    path = tmp_path / "c.npz"
+    packing = dataclasses.replace(_packing(), contacts=Contacts.empty())
+    checkpoint.save(path, packing, config="x")
+    rewrite_member(path, "state.grains.shape", np.zeros((5, 7, 2)))
+    back, _ = checkpoint.load(path, Packing)
+    assert back.grains.shape.shape == (5, 7, 2) and back.contacts.count == 0

@@ -4,22 +4,41 @@ A state is a tree of frozen dataclasses whose leaves are numpy arrays, ints, flo
 strings or ``None``. :func:`save` flattens it to named arrays (``grains.position``, ...) in an
 ``.npz`` archive written to a temporary file in the same folder and renamed over the old
 checkpoint, so a checkpoint on disk is always complete. :func:`load` rebuilds the tree from the
-dataclass type given by the caller, reading with ``allow_pickle=False``.
+dataclass type given by the caller, reading with ``allow_pickle=False``, and checks every
+member against its field before anything uses it: a scalar field takes a 0-d member of its
+kind; an array field whose comment documents its shape and kind, as in :mod:`pfdem.state`
+(``position: np.ndarray  # (G, 2) m``, ``kind: np.ndarray  # (G,) int``), takes a member of
+that many dimensions, those fixed sizes and that kind (``int``, ``bool``, else real), and the
+members of one dataclass that name the same size (G) agree on it.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import functools
+import inspect
 import os
+import re
 import tempfile
 import typing
 import zipfile
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 NONE = "__none__"
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be read or does not hold the state it is read as."""
+
+
+# a documented array field: ``name: np.ndarray  # (G, 2) unit ...``, ``# (C,) int ...``
+_DOCUMENTED = re.compile(r"^\s+(\w+)\s*:[^#]*#\s*\(([^()]*)\)\s*(\w*)")
+# numpy kinds each documented or scalar kind accepts
+_KINDS = {"int": "iu", "bool": "b", "real": "fiu", int: "iu", bool: "b", float: "fiu", str: "U"}
 
 
 def _flatten(obj: Any, prefix: str, out: dict[str, np.ndarray]) -> None:
@@ -39,6 +58,78 @@ def _flatten(obj: Any, prefix: str, out: dict[str, np.ndarray]) -> None:
         raise TypeError(f"checkpoint field '{key}' has unsupported type {type(obj).__name__}")
 
 
+@functools.cache
+def _documented(cls: type) -> dict[str, tuple[tuple[int | str, ...], str]]:
+    """The array fields of ``cls`` whose comment gives a shape: name → (dims, kind), a dim a
+    fixed size or a symbol (G, V, C, G₀ ...), kind 'int', 'bool' or 'real'."""
+    try:
+        lines = inspect.getsource(cls).splitlines()
+    except (OSError, TypeError):  # defined where no source is kept: nothing to check against
+        return {}
+    hints, names = typing.get_type_hints(cls), {f.name for f in dataclasses.fields(cls)}
+    found = {}
+    for line in lines:
+        match = _DOCUMENTED.match(line)
+        if not match or match[1] not in names:
+            continue
+        options = [a for a in typing.get_args(hints[match[1]]) if a is not type(None)]
+        if (options or [hints[match[1]]])[0] is not np.ndarray:
+            continue
+        dims = [d.strip() for d in match[2].split(",") if d.strip()]
+        if all(re.fullmatch(r"\w+", d) for d in dims):
+            kind = match[3] if match[3] in ("int", "bool") else "real"
+            found[match[1]] = (tuple(int(d) if d.isdigit() else d for d in dims), kind)
+    return found
+
+
+def _shape(shape: tuple) -> str:
+    return "(" + ", ".join(map(str, shape)) + ("," if len(shape) == 1 else "") + ")"
+
+
+def _check_arrays(cls: type, prefix: str, values: dict[str, Any]) -> None:
+    """Every documented array member of one ``cls`` instance has its kind, dimensions and
+    fixed sizes, and the members naming one size agree on it (the most common value among
+    them is the size)."""
+    documented = {n: spec for n, spec in _documented(cls).items()
+                  if isinstance(values.get(n), np.ndarray)}  # fmt: skip
+    sizes: dict[str, Counter] = {}
+    for name, (dims, kind) in documented.items():
+        array = values[name]
+        if array.dtype.kind not in _KINDS[kind]:
+            raise CheckpointError(
+                f"checkpoint member '{prefix}{name}' has shape {_shape(array.shape)} of "
+                f"{array.dtype}, expected {_shape(dims)} of {kind}"
+            )
+        if array.ndim == len(dims):
+            for d, n in zip(dims, array.shape, strict=True):
+                if isinstance(d, str):
+                    sizes.setdefault(d, Counter())[n] += 1
+    size = {d: count.most_common(1)[0][0] for d, count in sizes.items()}
+    for name, (dims, _) in documented.items():
+        shape = values[name].shape
+        want = tuple(size.get(d, d) for d in dims)
+        if shape == want:
+            continue
+        message = (f"checkpoint member '{prefix}{name}' has shape {_shape(shape)}, expected "
+                   f"{_shape(want)} = {_shape(dims)}")  # fmt: skip
+        if len(shape) == len(dims) and all(
+            n == w for n, w, d in zip(shape, want, dims, strict=True) if isinstance(d, int)
+        ):
+            differ = [d for n, w, d in zip(shape, want, dims, strict=True) if n != w]
+            message += ": " + ", ".join(f"{d} = {size[d]}" for d in differ)
+            message += f" in the other members of '{prefix[:-1]}'"
+        raise CheckpointError(message)
+
+
+def _scalar(key: str, target: type, array: np.ndarray) -> Any:
+    if array.ndim != 0 or array.dtype.kind not in _KINDS[target]:
+        raise CheckpointError(
+            f"checkpoint member '{key}' has shape {_shape(array.shape)} of {array.dtype}, "
+            f"expected one {target.__name__}"
+        )
+    return target(array[()])
+
+
 def _build(cls: Any, prefix: str, arrays: Any) -> Any:
     hints = typing.get_type_hints(cls)
     values = {}
@@ -52,11 +143,12 @@ def _build(cls: Any, prefix: str, arrays: Any) -> Any:
             values[f.name] = _build(target, f"{key}.", arrays)
         else:
             if key not in arrays:
-                raise ValueError(
+                raise CheckpointError(
                     f"checkpoint has no field '{key}'; it was written by another version"
                 )
             array = arrays[key]
-            values[f.name] = target(array[()]) if target in (int, float, bool, str) else array
+            values[f.name] = _scalar(key, target, array) if target in _KINDS else array
+    _check_arrays(cls, prefix, values)
     return cls(**values)
 
 
@@ -102,9 +194,9 @@ def _open(path: Path):
     try:
         archive = np.load(path, allow_pickle=False)
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
-        raise ValueError(f"{path} is not a readable checkpoint ({err})") from None
+        raise CheckpointError(f"{path} is not a readable checkpoint ({err})") from None
     if not isinstance(archive, np.lib.npyio.NpzFile):
-        raise ValueError(f"{path} is not a readable checkpoint (one array, not an archive)")
+        raise CheckpointError(f"{path} is not a readable checkpoint (one array, not an archive)")
     return archive
 
 
@@ -120,5 +212,8 @@ class _Members:
 
     def __getitem__(self, key: str) -> np.ndarray:
         if key not in self._read:
-            self._read[key] = self._archive[key]
+            try:
+                self._read[key] = self._archive[key]
+            except (OSError, ValueError, zipfile.BadZipFile, EOFError) as err:
+                raise CheckpointError(f"checkpoint member '{key}' cannot be read ({err})") from None
         return self._read[key]
