@@ -243,3 +243,39 @@ def test_resume_from_a_checkpoint_with_a_bad_member_is_a_one_line_error(tmp_path
         done = pfdem("resume", str(run), check=False)
         assert done.returncode == 2, done.stderr
         assert done.stderr == f"pfdem: error: checkpoint member '{key}' {message}\n"
+
+
+def test_kills_at_random_moments_of_the_start_leave_a_run_that_completes(tmp_path, tiny_config):
+    """SIGKILL at five moments drawn from a seeded RNG over the run's start (between 0.4 and
+    0.95 of the time an uninterrupted run takes, 0.8–1.8 s here: the imports, the build,
+    the .part file, its rename, the first checkpoint, the first iterations): whatever the
+    kill left, 'pfdem resume' (with a checkpoint) or 'pfdem run' without --force (without
+    one) completes it, and its records are those of the uninterrupted run."""
+    import subprocess
+    import sys
+    import time
+
+    import numpy as np
+
+    whole = tmp_path / "whole.nc"
+    started = time.perf_counter()
+    pfdem("run", str(tiny_config), "-o", str(whole), "-q")
+    duration = time.perf_counter() - started
+    reference = netcdf.open_run(whole)
+    for k, fraction in enumerate(np.random.default_rng(2024).uniform(0.4, 0.95, 5)):
+        run = tmp_path / f"kill{k}" / "r.nc"
+        run.parent.mkdir()
+        child = subprocess.Popen([sys.executable, "-m", "pfdem", "run", str(tiny_config), "-o",
+                                  str(run), "-q"], stderr=subprocess.DEVNULL)  # fmt: skip
+        time.sleep(fraction * duration)
+        child.kill()
+        assert child.wait() in (0, -9)
+        left = ("finished" if child.returncode == 0
+                else "resumable" if cli.checkpoint_path(run).exists()
+                else "restartable" if run.exists() else "nothing")  # fmt: skip
+        if left == "resumable":
+            pfdem("resume", str(run), "-q")
+        elif left != "finished":
+            pfdem("run", str(tiny_config), "-o", str(run), "-q")
+        with netcdf.open_run(run) as done:
+            assert_same_records(reference, done)
