@@ -5,11 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.spatial.distance import directed_hausdorff
 
 from pfdem.config import PhaseFieldParams
 from pfdem.coupling import acid
-from scipy.spatial.distance import directed_hausdorff
-
 from pfdem.geometry import polygon, sphericity
 
 PARAMS = PhaseFieldParams()

@@ -157,3 +157,21 @@ def test_polygon_grain_mass_inertia_and_world_outline():
         dem.world_vertices(g2)[0] - g.position[0], polygon.rotate(outline[0] - g.position[0], 0.7),
         atol=1e-15,
     )
+
+
+def test_second_loading_accepts_the_first_loadings_deep_overlaps():
+    """A frictional, rotation-blocked loading of 300 disks (15 % dissolvable, seed 0) ends
+    with one pair 6.8e-5 m deep, past 0.2 × its smaller radius: the DEM's own equilibrium,
+    which the discretised second loading starts from and must accept (it stopped the build);
+    a pair that deep that no loading made is still refused."""
+    params = dataclasses.replace(DEMParams(), rotation="blocked")
+    s = sample.generate(MAT, params, np.random.default_rng([0, 0]), n_grains=300,
+                        dissolvable_fraction=0.15, preparation="frictional")  # fmt: skip
+    assert s.converged
+    first = s.stages[0]
+    i, j, delta = dem.overlaps(first.grains, first.walls)
+    radius = first.grains.radius
+    deep = (j >= 0) & (delta > 0.2 * np.minimum(radius[i], radius[np.maximum(j, 0)]))
+    assert deep.any()
+    with pytest.raises(dem.DEMError, match="initial overlap"):
+        dem.relax(first.grains, first.walls, Contacts.empty(), MAT, params, 10)

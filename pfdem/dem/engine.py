@@ -41,6 +41,7 @@ from pfdem.config import DEMParams, MaterialParams
 from pfdem.dem import kernels
 from pfdem.dem.laws import critical_time_step, damping_coefficient, effective_moduli
 from pfdem.dem.walls import BOTTOM, LEFT, RIGHT, TOP, box
+from pfdem.geometry import polygon
 from pfdem.state import DISK, Contacts, Grains, Walls
 
 
@@ -112,22 +113,13 @@ def k0_series(walls: Walls, wall_force: np.ndarray, wall_offset: np.ndarray) -> 
         return np.where(s1 > 0.0, s2 / np.where(s1 > 0.0, s1, 1.0), np.nan)
 
 
-def _turns(shape: np.ndarray) -> np.ndarray:
-    """Exterior angle (rad) at every vertex of (G, V, 2) counter-clockwise outlines, (G, V)."""
-    before = shape - np.roll(shape, 1, axis=1)
-    after = np.roll(shape, -1, axis=1) - shape
-    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
-    dot = (before * after).sum(axis=-1)
-    return np.arctan2(cross, dot)
-
-
 def _corners(shape: np.ndarray) -> np.ndarray:
     """Previous and next corner of every vertex of (G, V, 2) outlines, (G, V, 2) int.
 
     Corners are the vertices where the outline turns (by more than 1e-6 rad); the others
     lie inside a straight side (a square given with many vertices).
     """
-    is_corner = _turns(shape) > 1e-6
+    is_corner = polygon.turning(shape) > 1e-6
     v = shape.shape[1]
     index = np.arange(2 * v)
     twice = np.concatenate([is_corner, is_corner], axis=1)
@@ -170,9 +162,8 @@ def pair_limit(grains: Grains, skin: float) -> int:
     """
     outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
     rho = np.where(grains.tag == DISK, grains.radius, outline)
-    x, y = grains.shape[..., 0], grains.shape[..., 1]
-    polygon = 0.5 * np.abs((x * np.roll(y, -1, axis=1) - np.roll(x, -1, axis=1) * y).sum(-1))
-    area = np.where(grains.tag == DISK, np.pi * grains.radius**2, polygon)
+    outline_area = np.abs(polygon.area(grains.shape))
+    area = np.where(grains.tag == DISK, np.pi * grains.radius**2, outline_area)
     with np.errstate(divide="ignore"):
         fit = PACKING_MARGIN * np.pi * (3.0 * rho.max() + skin) ** 2 / area.min()
     return int(min(fit + 1e-9, grains.count - 1))  # a whole bound (18: disks, no skin) stays
@@ -186,7 +177,7 @@ def _longest_face(shape: np.ndarray) -> np.ndarray:
     whose contour turns a little at every vertex; an edge of an 80-gon (0.079 rad a vertex).
     The face length sets how stiffly a grain pressed on it rocks (:mod:`pfdem.dem.kernels`).
     """
-    turns = np.abs(_turns(shape))
+    turns = np.abs(polygon.turning(shape))
     v = shape.shape[1]
     longest = np.linalg.norm(np.roll(shape, -1, axis=1) - shape, axis=-1).max(axis=-1)
     bent = np.zeros(turns.shape)  # turning inside the run from vertex k to k + d
@@ -227,7 +218,8 @@ class _Work:
         self.corner = _corners(self.shape)
         longest2 = _longest_face(self.shape) ** 2
         self.facet = longest2 * grains.mass / (6.0 * grains.inertia)  # (L/ρ)²/6, kernels
-        self.sharp = (_turns(self.shape).max(axis=-1) > kernels.SHARP_TURN).astype(np.int64)
+        sharp = polygon.turning(self.shape).max(axis=-1) > kernels.SHARP_TURN
+        self.sharp = sharp.astype(np.int64)
         self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
         self.radius = np.ascontiguousarray(grains.radius, dtype=float)
         outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
@@ -336,11 +328,12 @@ class _Work:
         return grains, walls, contacts
 
 
-def _check_input(grains: Grains, walls: Walls, contacts: Contacts, dem: DEMParams) -> None:
+def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) -> None:
     """Finite, positive state; no overlap deeper than ``overlap_limit`` × the smaller radius
-    between grains (or a grain and a wall) that are not in ``contacts``: a contact carried
-    over from an earlier relaxation is the DEM's own equilibrium (a small dissolving grain in
-    a force chain can reach 0.2 R legitimately), a new one that deep is an input error."""
+    between grains (or a grain and a wall) that are not in ``known``: a contact carried over
+    from an earlier relaxation is the DEM's own equilibrium (a small dissolving grain in a
+    force chain, or a frictional packing's heaviest chain, can reach 0.2 R legitimately), a
+    new one that deep is an input error."""
     for name in ("position", "angle", "velocity", "spin"):
         arr = getattr(grains, name).reshape(grains.count, -1)
         bad = ~np.isfinite(arr).all(axis=1)
@@ -356,7 +349,7 @@ def _check_input(grains: Grains, walls: Walls, contacts: Contacts, dem: DEMParam
     i, j, delta = overlaps(grains, walls)
     r = grains.radius
     limit = dem.overlap_limit * np.where(j >= 0, np.minimum(r[i], r[np.maximum(j, 0)]), r[i])
-    known = np.isin(_pair_key(i, j, grains.count), _pair_key(contacts.i, contacts.j, grains.count))
+    known = np.isin(_pair_key(i, j, grains.count), _pair_key(known.i, known.j, grains.count))
     bad = (delta > limit) & ~known
     if bad.any():
         k = int(np.argmax(delta / limit))
@@ -456,14 +449,16 @@ def _limits(grains, walls, material, dem, dt, n_max) -> tuple[int, int]:
     return window, cap
 
 
-def _stage(grains, walls, contacts, material, dem, n_max, dt, until_equilibrium) -> Stage:
+def _stage(
+    grains, walls, contacts, material, dem, n_max, dt, until_equilibrium, known=None
+) -> Stage:
     if grains.count == 0:
         raise DEMError("no grains")
     crit = critical_time_step(grains, material)
     dt = dem.dt_fraction * crit if dt is None else float(dt)
     if not (math.isfinite(dt) and 0.0 < dt <= crit):
         raise DEMError(f"dt = {dt:.3e} s must be in (0, Δt_crit = {crit:.3e} s]")
-    _check_input(grains, walls, contacts, dem)
+    _check_input(grains, walls, contacts if known is None else known, dem)
     work = _Work(grains, walls, contacts, material, dem, dt)
     r_mean = float(grains.radius.mean())
     if until_equilibrium:
@@ -519,10 +514,13 @@ def relax(
     material: MaterialParams,
     dem: DEMParams,
     max_steps: int | None = None,
+    known: Contacts | None = None,
 ) -> Stage:
     """Steps until equilibrium (module docstring) or ``max_steps`` (default: dem.max_crossings
     wave-crossing times of an oedometer box, at most dem.max_steps); not converging is
     reported by ``Stage.converged`` and a RuntimeWarning, or with dem.on_not_converged =
-    'fail' raised as a DEMError."""
+    'fail' raised as a DEMError. ``known``: the pairs whose overlaps are the DEM's own, exempt
+    from the input check (default ``contacts``; the build's second loading starts without
+    contacts but from the first loading's overlaps)."""
     n_max = None if max_steps is None else int(max_steps)
-    return _stage(grains, walls, contacts, material, dem, n_max, None, True)
+    return _stage(grains, walls, contacts, material, dem, n_max, None, True, known)

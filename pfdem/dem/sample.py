@@ -198,6 +198,9 @@ def generate(
         polygon.disk(radius, n_vertices, rng.uniform(0.0, 2 * np.pi / n_vertices, n_grains)),
     )
     grains = polygons(outline + pos[:, None, :], sigma, kind, first.grains.ident)
-    second = relax(grains, first.walls, Contacts.empty(), material, loading, loading_steps)
+    # the polygons start without contact history; their overlaps are the first loading's own
+    second = relax(
+        grains, first.walls, Contacts.empty(), material, loading, loading_steps, first.contacts
+    )
     return Sample(second.grains, second.walls, second.contacts, is_square, size, (first, second))
 

@@ -249,9 +249,8 @@ def redistribute(vertices: np.ndarray, corner_turn: float) -> np.ndarray:
     count = np.floor(share).astype(int)
     extra = n - len(corners) - count.sum()
     count[np.argsort(count - share, kind="stable")[:extra]] += 1
-    targets = np.concatenate(
-        [a + ell * np.arange(k + 1) / (k + 1) for a, ell, k in zip(start, length, count)]
-    )
+    runs = zip(start, length, count, strict=True)
+    targets = np.concatenate([a + ell * np.arange(k + 1) / (k + 1) for a, ell, k in runs])
     targets = np.mod(targets, s[-1])
     return np.stack(
         [np.interp(targets, s, closed[:, 0]), np.interp(targets, s, closed[:, 1])], axis=-1
