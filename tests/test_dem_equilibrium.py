@@ -115,7 +115,7 @@ def test_square_with_a_bulged_face_pressed_on_a_wall_comes_to_rest():
     outline = _bulged_square(side, tilt)
     lift = -outline[:, 1].min() * 1.0005
     g = dem.polygons(outline[None] + np.array([[[0.0, lift]]]), SIGMA, [0])
-    assert (engine._turns(g.shape) > 1e-6).all()  # corners everywhere, convex
+    assert (polygon.turning(g.shape) > 1e-6).all()  # corners everywhere, convex
     walls = dataclasses.replace(dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0),
                                 force_controlled=np.zeros(4, bool))  # fmt: skip
     with warnings.catch_warnings():
