@@ -299,7 +299,8 @@ class _Work:
             ident = int(self.grains.ident[grain])
             raise DEMError(
                 f"grain {ident} (index {grain}) stopped being finite at step "
-                f"{self.steps + step + 1} of the stage (dt = {self.prm[kernels.DT]:.3e} s)"
+                f"{self.steps + step + 1} of the stage (dt = {self.prm[kernels.DT]:.3e} s): "
+                "the load is too large for the contact law or the time step for the contacts"
             )
         self.steps += n
         self.wforce = tr.wall_force[-1].copy()
