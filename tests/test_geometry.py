@@ -283,3 +283,16 @@ def test_lattice_signed_distance_equals_the_full_one_in_its_band(angle):
         assert near.sum() > 100 and (~near).sum() > 100
         np.testing.assert_array_equal(band[near], full[near])
         np.testing.assert_array_equal(band[~near], np.sign(full[~near]) * 4e-5)
+
+
+def test_redistribute_straightens_sides_within_the_tolerance_only():
+    """Side vertices 1e-4 off their chord are laid on it with a 1e-3 tolerance (the four
+    corners stay, every other vertex turns by 0) and left where they are with 1e-6."""
+    square = polygon.square(2.0, 40, angle=0.2)
+    noisy = square + 1e-4 * np.random.default_rng(0).standard_normal(square.shape)
+    noisy[::10] = square[::10]
+    flat = polygon.redistribute(noisy, corner_turn=0.2, straighten=1e-3)
+    shift = np.argmin(np.linalg.norm(flat - square[0], axis=1))
+    np.testing.assert_allclose(np.roll(flat, -shift, axis=0), square, atol=1e-12)
+    kept = polygon.redistribute(noisy, corner_turn=0.2, straighten=1e-6)
+    assert np.sort(np.abs(polygon.turning(kept)))[-5] > 1e-4

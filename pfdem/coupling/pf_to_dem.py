@@ -95,7 +95,9 @@ def track(
         area = float(polygon.area(moved))
         contour_area = pieces[0][0]
         if area > 0 and abs(area - contour_area) < FOLD_TOLERANCE * contour_area:
-            return _outline(_scaled(polygon.redistribute(moved, CORNER_TURN), area), pieces)
+            flat = FLAT * min(x[1] - x[0], y[1] - y[0])
+            spread = polygon.redistribute(moved, CORNER_TURN, flat)
+            return _outline(_scaled(spread, area), pieces)
     contour_area, contour = pieces[0]
     return _outline(_scaled(polygon.resample(contour, len(previous)), contour_area), pieces)
 
@@ -103,6 +105,10 @@ def track(
 # a vertex turning by this much (rad) is a corner that redistribution keeps in place: a
 # square's corner (π/2) and the corners of its few-vertex chamfers, not an 80-gon's 0.079
 CORNER_TURN = 0.2
+# a side whose vertices lie within this many node spacings of the chord between its corners
+# is straight to the front's resolution, and is made exactly straight: the DEM then treats it
+# as one face instead of a row of corners
+FLAT = 0.05
 # a moved polygon whose area differs from the contour's by more than this has folded
 FOLD_TOLERANCE = 0.05
 # a vertex between two edges this close to parallel (|sin of half the turn|) moves along the

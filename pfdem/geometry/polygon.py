@@ -225,13 +225,15 @@ def resample(contour: np.ndarray, n_vertices: int) -> np.ndarray:
     return np.stack([x, y], axis=-1)
 
 
-def redistribute(vertices: np.ndarray, corner_turn: float) -> np.ndarray:
+def redistribute(vertices: np.ndarray, corner_turn: float, straighten: float = 0.0) -> np.ndarray:
     """Spread the vertices of one polygon ``(V, 2)`` m evenly by arc length between its
     corners, keeping every corner where it is.
 
     Corners are the vertices turning by at least ``corner_turn`` rad; each run of the outline
     between two corners gets a share of the other vertices in proportion to its length, so
-    straight sides stay exactly straight and sharp corners stay sharp. Without corners the
+    straight sides stay exactly straight and sharp corners stay sharp. A run whose vertices
+    all lie within ``straighten`` (m) of the chord between its corners is laid on that chord
+    (a side straight to within the resolution of what measured it). Without corners the
     vertices are spread along the whole outline from vertex 0.
     """
     v = np.asarray(vertices, dtype=float)
@@ -250,9 +252,20 @@ def redistribute(vertices: np.ndarray, corner_turn: float) -> np.ndarray:
     extra = n - len(corners) - count.sum()
     count[np.argsort(count - share, kind="stable")[:extra]] += 1
     runs = zip(start, length, count, strict=True)
-    targets = np.concatenate([a + ell * np.arange(k + 1) / (k + 1) for a, ell, k in runs])
-    targets = np.mod(targets, s[-1])
-    return np.stack(
+    targets = np.mod(
+        np.concatenate([a + ell * np.arange(k + 1) / (k + 1) for a, ell, k in runs]), s[-1]
+    )
+    out = np.stack(
         [np.interp(targets, s, closed[:, 0]), np.interp(targets, s, closed[:, 1])], axis=-1
     )
-
+    if straighten > 0.0 and len(corners) > 1:
+        first = 0  # the run's corner in ``out``
+        for q, (c, k) in enumerate(zip(corners, count, strict=True)):
+            d = corners[(q + 1) % len(corners)]
+            a, chord = v[c], v[d] - v[c]
+            between = v[(c + 1 + np.arange((d - c - 1) % n)) % n]
+            off = np.abs(chord[0] * (between[:, 1] - a[1]) - chord[1] * (between[:, 0] - a[0]))
+            if np.all(off <= straighten * np.linalg.norm(chord)):
+                out[first + 1 : first + k + 1] = a + np.arange(1, k + 1)[:, None] / (k + 1) * chord
+            first += k + 1
+    return out
