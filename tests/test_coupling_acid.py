@@ -52,7 +52,7 @@ def erode_square(tilt, extraction, left=0.4, side=420e-6, angle=0.3):
 def test_square_dissolved_to_60_percent_stays_a_square():
     """The default regime (tilt 96·16h/3, tracked outlines) erodes a 420 µm square to 40 % of
     its area as uniform erosion would: within 3 % of the side of the square of the same area
-    (measured 1.1 %), its interior at η = 1, in the schedule's 74 iterations. The old regime
+    (measured 1.3 %), its interior at η = 1, in the schedule's 74 iterations. The old regime
     (tilt 0.5·16h/3, resampled contours) rounds it: 11.9 % measured."""
     _, far, interior, n = erode_square(96.0, "track")
     assert far <= 0.03 and interior >= 0.99 and 70 <= n <= 78

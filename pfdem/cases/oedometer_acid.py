@@ -21,7 +21,7 @@ The acid energy is e = 96·16h/3 by default (``tilt_fraction``), the original co
 there the front moves by a small fraction of its width per iteration, curvature is a ~1/200
 correction to it and the grain interior stays at η = 1, so a square dissolves as uniform
 erosion would (``benchmarks/square_erosion.py``: a 420 µm square dissolved to 40 % of its area
-is within 1.1 % of its side of the square of the same area, 11.9 % at the former 0.5·16h/3
+is within 1.3 % of its side of the square of the same area, 11.9 % at the former 0.5·16h/3
 with contours).
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
