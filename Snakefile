@@ -21,7 +21,11 @@ rule all:
 
 
 onsuccess:
-    # gather every figure and run sheet into report.html (same config files as this run)
+    # gather every figure and run sheet into report.html (same config files and --config
+    # values as this run, so a run with its own results folder or campaigns reports those)
     if not workflow.dryrun:
         configs = " ".join(f"--configfile {shlex.quote(str(f))}" for f in workflow.overwrite_configfiles)
+        values = workflow.config_settings.config_args
+        if values:
+            configs += " --config " + " ".join(shlex.quote(v) for v in values)
         shell(f"snakemake --report report.html {configs} --quiet all")

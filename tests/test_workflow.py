@@ -39,19 +39,22 @@ def test_dry_run_plans_every_campaign(profile):
 
 def test_smoke_campaign_runs_every_rule(tmp_path):
     """A real run of the smoke campaign writes the gathered dataset, figures, summary and
-    report."""
+    report; into the results folder given with --config, which the report follows too."""
     work = tmp_path / "repo"
     shutil.copytree(ROOT, work, ignore=shutil.ignore_patterns(".git", ".venv", "results", "logs",
                                                               ".snakemake", "__pycache__"))
-    done = snakemake("--cores", "2", "--configfile", "campaigns/smoke.yaml", cwd=work)
+    done = snakemake("--cores", "2", "--configfile", "campaigns/smoke.yaml",
+                     "--config", "results=elsewhere", cwd=work)  # fmt: skip
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    gathered = xr.load_dataset(work / "results/smoke/gathered.nc")
-    sheet = (work / "results/smoke/runs.tsv").read_text().splitlines()
+    results = work / "elsewhere" / "smoke"
+    assert not (work / "results").exists()
+    gathered = xr.load_dataset(results / "gathered.nc")
+    sheet = (results / "runs.tsv").read_text().splitlines()
     assert gathered.sizes["run"] == len(sheet) - 1
-    for png in (work / "results/smoke/figures").glob("*.png"):
+    for png in (results / "figures").glob("*.png"):
         assert png.stat().st_size > 10_000
-    assert (work / "results/smoke/pictures/configuration.png").exists()
-    summary = json.loads((work / "results/smoke/summary.json").read_text())
+    assert (results / "pictures/configuration.png").exists()
+    summary = json.loads((results / "summary.json").read_text())
     assert summary["values"] == [12, 16] and summary["conclusion"]
-    assert summary["conclusion"] in (work / "results/smoke/summary.html").read_text()
+    assert summary["conclusion"] in (results / "summary.html").read_text()
     assert (work / "report.html").stat().st_size > 100_000
