@@ -65,7 +65,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-DISK = 0  # must equal pfdem.state.DISK
+from pfdem.state import DISK
 
 # slots of the parameter vector ``prm``
 (DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D,
