@@ -255,3 +255,27 @@ def test_diagnostics_probe_energies_and_contact_nodes():
     mask = pf.contact_nodes(new.eta)
     assert np.array_equal(mask, (new.eta[0] > 0.5) & (new.eta[1] > 0.5))
     assert diag.contact_energy[-1] == pytest.approx(np.mean(np.abs(e_d[mask])))
+
+
+def test_one_and_two_threads_give_the_same_fields_bit_for_bit(monkeypatch):
+    """The reaction chunks and the DCT's 1-D transforms shared among threads: η and c after
+    20 pressure-solution steps on a 101² mesh (three reaction chunks; threads forced on this
+    small problem) are the same bits on one and on two threads."""
+    import numba
+
+    from pfdem.phasefield import solver
+
+    monkeypatch.setattr(solver, "PARALLEL_VALUES", 0)
+    params = dataclasses.replace(
+        UNIT, mode="pressure_solution", solute_diffusivity=2e-11, chemical_coefficient=0.5
+    )
+    ctx, fields, sources, _ = _two_grains(101, params, tilt_scale=4.0)
+    before, out = numba.get_num_threads(), []
+    try:
+        for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
+            numba.set_num_threads(threads)
+            new, _ = pf.advance(fields, sources, ctx, params, n_steps=20)
+            out.append((new.eta.tobytes(), new.c.tobytes()))
+    finally:
+        numba.set_num_threads(before)
+    assert out[0] == out[1]

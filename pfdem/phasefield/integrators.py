@@ -27,22 +27,45 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
+import numba
 import numpy as np
 import scipy.fft
-from numba import njit
+from numba import njit, prange
 
 from pfdem.phasefield.mesh import Diffusion
 
 RKC_DAMPING = 2.0 / 13.0
 
 
-@njit(cache=True)
+# nodes per chunk of the reaction loop when it runs on several threads (each node is
+# independent, so the result is the same bit for bit for any number)
+REACT_CHUNK = 4096
+
+
 def react(eta, c, tilt, chi, mobility, h, tau, solute):
     """Advance the nodal reaction ODEs over τ by one RK4 step, in place.
 
     eta (P, N) and c (N,) are work arrays; tilt (P, N) J/m³; ``solute`` couples e_j to
     c = c₀ − Σ(η − η₀) and writes that c back (so solute + Σ η is unchanged at each node).
+    Chunks of nodes run on numba's threads when there are several.
     """
+    if numba.get_num_threads() > 1:
+        _react_chunks(eta, c, tilt, chi, mobility, h, tau, solute)
+    else:
+        _react_nodes(eta, c, tilt, chi, mobility, h, tau, solute)
+
+
+@njit(cache=True, parallel=True)
+def _react_chunks(eta, c, tilt, chi, mobility, h, tau, solute):
+    n = eta.shape[1]
+    for chunk in prange((n + REACT_CHUNK - 1) // REACT_CHUNK):
+        a, b = chunk * REACT_CHUNK, min(n, (chunk + 1) * REACT_CHUNK)
+        _react_nodes(eta[:, a:b], c[a:b], tilt[:, a:b], chi, mobility, h, tau, solute)
+
+
+@njit(cache=True)
+def _react_nodes(eta, c, tilt, chi, mobility, h, tau, solute):
+    """:func:`react` on one thread (on every node of the arrays given, views included)."""
     p, n = eta.shape
     y0 = np.empty(p)
     y = np.empty(p)
@@ -80,10 +103,12 @@ def diffusion_factor(eigenvalues: np.ndarray, rate: float, tau: float) -> np.nda
 
 
 def diffuse_eta(eta_image: np.ndarray, factor: np.ndarray) -> np.ndarray:
-    """Exact Q1 (lumped) diffusion flow of every η image (P, ny, nx) by the DCT-I factor."""
-    modes = scipy.fft.dctn(eta_image, type=1, axes=(-2, -1))
+    """Exact Q1 (lumped) diffusion flow of every η image (P, ny, nx) by the DCT-I factor; the
+    1-D transforms are shared among numba's threads (each done whole by one: the same bits)."""
+    workers = numba.get_num_threads()
+    modes = scipy.fft.dctn(eta_image, type=1, axes=(-2, -1), workers=workers)
     modes *= factor
-    return scipy.fft.idctn(modes, type=1, axes=(-2, -1), overwrite_x=True)
+    return scipy.fft.idctn(modes, type=1, axes=(-2, -1), overwrite_x=True, workers=workers)
 
 
 @lru_cache(maxsize=64)

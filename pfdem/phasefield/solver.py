@@ -43,6 +43,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from pfdem.config import PhaseFieldParams
@@ -52,6 +53,11 @@ from pfdem.state import Fields
 
 STABLE_RATE_STEP = 5.0  # τ·r above which the RK4 reaction half-steps are unstable
 MAX_REJECTIONS = 30
+# below this many nodal values (variables × nodes) the fields advance on one thread: waking a
+# second costs more than it saves (45 acid patches of 136², 8.3e5 values: 0.22 s on one
+# thread and on two; 450 patches: 3.1 s and 2.3 s; a 101² two-grain mesh: 1.4 ms and 4.0 ms
+# a step); the result is the same bit for bit either way
+PARALLEL_VALUES = 2_000_000
 
 
 class PhaseFieldError(ValueError):
@@ -217,6 +223,15 @@ def advance(
         raise PhaseFieldError(f"duration must be a positive finite time, got {duration}")
     if n_steps is not None and int(n_steps) < 1:
         raise PhaseFieldError(f"n_steps must be at least 1, got {n_steps}")
+    threads = numba.get_num_threads()
+    numba.set_num_threads(threads if np.size(fields.eta) >= PARALLEL_VALUES else 1)
+    try:
+        return _advance(fields, sources, ctx, params, duration, n_steps)
+    finally:
+        numba.set_num_threads(threads)
+
+
+def _advance(fields, sources, ctx, params, duration, n_steps):
     eta, c, tilt, solute = _check_inputs(fields, sources, ctx, params)
     n_var = eta.shape[0]
     chi = params.chemical_coefficient if solute else 0.0
