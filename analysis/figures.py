@@ -91,7 +91,7 @@ def curves(
     behind which a relaxation did not converge (``converged`` = 0 in a run)."""
     if panels not in ("variable", "group"):
         raise ValueError(f"panels must be 'variable' or 'group', got {panels!r}")
-    groups = _groups(ds, by)
+    groups = [(f"{text} ({len(members)} runs)", members) for text, members in _groups(ds, by)]
     outer = variables if panels == "variable" else groups
     fig, axes = _grid(len(outer))
     x = ds[axis].values
@@ -106,7 +106,7 @@ def curves(
             for var in variables:
                 _band(ax, x, ds[var].isel(run=members), ds[var].attrs.get("long_name", var),
                       converged=_converged(ds, members, var))  # fmt: skip
-            ax.set_title(text, fontsize="small")
+            ax.set_title(f"{text}; lines: mean, bands: Q1–Q3 over runs", fontsize="small")
             ax.set_ylabel(
                 label(ds[variables[0]], variables[0])
                 if len(variables) == 1
@@ -123,19 +123,21 @@ def curves(
             ax.legend(*zip(*crosses, strict=True), fontsize="x-small")
     if panels == "group":
         return _save(fig, out)
-    return _save(fig, out, rect=_figure_legend(fig, axes[0], 2))
+    title = "lines: mean over runs; bands: Q1–Q3 over runs"
+    return _save(fig, out, rect=_figure_legend(fig, axes[0], 2, title))
 
 
-def _figure_legend(fig, ax, columns: int) -> tuple[float, float, float, float]:
+def _figure_legend(fig, ax, columns: int, title: str | None = None):
     """One legend for the whole figure, below the panels, from the lines of ``ax`` (the
-    groups, drawn alike in every panel; the 'not converged' crosses left to the panels).
-    Returns the rect the panels are laid out in."""
+    groups, drawn alike in every panel; the 'not converged' crosses left to the panels),
+    under ``title``. Returns the rect the panels are laid out in."""
     handles, labels = ax.get_legend_handles_labels()
     keep = [k for k, t in enumerate(labels) if not t.startswith("not converged")]
     ncol = max(1, min(columns, len(keep)))
     fig.legend([handles[k] for k in keep], [labels[k] for k in keep], loc="lower center",
-               ncol=ncol, fontsize="small", bbox_to_anchor=(0.5, 0.0))  # fmt: skip
-    extra = 0.22 * -(-len(keep) // ncol) + 0.1  # inches the legend needs
+               ncol=ncol, fontsize="small", bbox_to_anchor=(0.5, 0.0), title=title,
+               title_fontsize="small")  # fmt: skip
+    extra = 0.22 * (-(-len(keep) // ncol) + (title is not None)) + 0.1  # inches it needs
     fig.set_figheight(fig.get_figheight() + extra)
     return (0.0, extra / fig.get_figheight(), 1.0, 1.0)
 

@@ -96,3 +96,22 @@ def test_table_summary_writes_html_tables(gathered, tmp_path):
     assert page.count("<table") == 2 and "(n = 1)" in page and "<td>—</td>" in page
     assert {r["n"] for r in result["rows"] if r["dissolved_fraction"] == 0.9} == {0}
     assert len(result["difference"]["rows"]) == 4  # 2 grain counts × 2 axis values
+
+
+def test_curves_say_how_many_runs_each_line_rests_on_and_what_the_band_is(
+    gathered, tmp_path, monkeypatch
+):
+    from analysis import figures
+
+    seen, save = {}, figures._save
+
+    def keep(fig, out, **kw):
+        seen["texts"] = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+        seen["title"] = fig.legends[0].get_title().get_text()
+        return save(fig, out, **kw)
+
+    monkeypatch.setattr(figures, "_save", keep)
+    spec = json.dumps({"kind": "curves", **SPECS["curves"]})
+    assert main(["figure", spec, str(gathered), str(tmp_path / "c.png")]) == 0
+    assert seen["texts"] == ["grains=50 (2 runs)", "grains=100 (2 runs)"]
+    assert "Q1–Q3" in seen["title"]
