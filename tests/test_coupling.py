@@ -130,3 +130,17 @@ def test_track_falls_back_to_the_contour_when_the_front_is_out_of_reach():
     got = pf_to_dem.track(eta, x, y, polygon.disk(300e-6, 60), reach=8 * dx)
     np.testing.assert_array_equal(got.vertices, pf_to_dem.extract(eta, x, y, 60).vertices)
     assert pf_to_dem.track(np.full((161, 161), 0.4), x, y, grain, reach=8 * dx) is None
+
+
+def test_convex_extraction_is_the_hull_at_the_contours_area():
+    """An L-shaped field's convex outline turns left at every vertex (no reflex corner for the
+    DEM's support climbing) and keeps the contour's area."""
+    L = np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], float) * 100e-6
+    L = polygon.resample(np.vstack([L, L[:1]]), 120)
+    x, y, pts = lattice(400e-6, 161)
+    eta = dem_to_pf.rebuild(L[None], pts, width=20e-6)[0].reshape(len(y), len(x))
+    plain = pf_to_dem.extract(eta, x, y, 120)
+    hull = pf_to_dem.extract(eta, x, y, 120, convex=True)
+    assert polygon.turning(plain.vertices).min() < -1.0
+    assert polygon.turning(hull.vertices).min() > -1e-9
+    assert hull.area == pytest.approx(plain.area, rel=1e-12)

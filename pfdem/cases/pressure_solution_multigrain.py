@@ -358,12 +358,13 @@ def _follow(ws: _Workspace, eta_g: np.ndarray, before: Grains, after: Grains):
 
 
 def _reshape(ws: _Workspace, grains: Grains, eta_g: np.ndarray, vertices: int, it: int):
-    """Grains whose polygons are the η = ½ outlines of ``eta_g`` (G, N), at rest, angle 0."""
+    """Grains whose polygons are the convex η = ½ outlines of ``eta_g`` (G, N), at rest,
+    angle 0 (a reflex vertex, e.g. at a neck, would stall the DEM's support climbing)."""
     ctx = ws.ctx
     shape = np.empty((grains.count, vertices, 2))
     props = np.empty((grains.count, 4))  # area, cx, cy, polar moment
     for g in range(grains.count):
-        found = pf_to_dem.extract(pf.to_image(ctx, eta_g[g]), ctx.xs, ctx.ys, vertices)
+        found = pf_to_dem.extract(pf.to_image(ctx, eta_g[g]), ctx.xs, ctx.ys, vertices, convex=True)
         if found is None:
             raise ValueError(
                 f"iteration {it}: grain {int(grains.ident[g])} has dissolved completely"

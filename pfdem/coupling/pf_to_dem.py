@@ -30,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
+from scipy import ndimage, spatial
 from skimage import measure
 
 from pfdem.geometry import polygon
@@ -50,7 +50,9 @@ class Outline:
     pieces: int  # number of η > ½ pieces found
 
 
-def extract(eta: np.ndarray, x: np.ndarray, y: np.ndarray, n_vertices: int) -> Outline | None:
+def extract(
+    eta: np.ndarray, x: np.ndarray, y: np.ndarray, n_vertices: int, convex: bool = False
+) -> Outline | None:
     """The η = ½ outline of one grain, or None when nothing is left above ½.
 
     Parameters
@@ -59,11 +61,15 @@ def extract(eta: np.ndarray, x: np.ndarray, y: np.ndarray, n_vertices: int) -> O
     x : (nx,) float, m — evenly spaced node abscissae.
     y : (ny,) float, m — evenly spaced node ordinates.
     n_vertices : vertices of the returned outline.
+    convex : the convex hull of the contour instead, scaled to the contour's area (the DEM's
+        contact detection climbs to supports, which needs convex outlines).
     """
     pieces = _pieces(eta, x, y)
     if not pieces:
         return None
     contour_area, contour = pieces[0]
+    if convex:
+        contour = contour[spatial.ConvexHull(contour).vertices]
     outline = _scaled(polygon.resample(contour, n_vertices), contour_area)
     return _outline(outline, pieces)
 
@@ -84,7 +90,8 @@ def track(
 
     Returns the moved polygon, or the :func:`extract` outline where the front cannot be
     followed edge by edge (an edge whose normal does not meet it within ``reach``, or a moved
-    polygon that folds over itself), or None when nothing is left above ½.
+    polygon that folds over itself: its area off the contour's, or a new reflex vertex), or
+    None when nothing is left above ½.
     """
     pieces = _pieces(eta, x, y)
     if not pieces:
@@ -94,9 +101,12 @@ def track(
     if moved is not None:
         area = float(polygon.area(moved))
         contour_area = pieces[0][0]
-        if area > 0 and abs(area - contour_area) < FOLD_TOLERANCE * contour_area:
-            flat = FLAT * min(x[1] - x[0], y[1] - y[0])
-            spread = polygon.redistribute(moved, CORNER_TURN, flat)
+        flat = FLAT * min(x[1] - x[0], y[1] - y[0])
+        spread = polygon.redistribute(moved, CORNER_TURN, flat)
+        # a reflex vertex the previous polygon did not have is a fold (a short edge at a
+        # corner overtaken by its neighbours' moves), not a shape the front took
+        folded = polygon.turning(spread).min() < min(-FOLD_TURN, polygon.turning(previous).min())
+        if area > 0 and abs(area - contour_area) < FOLD_TOLERANCE * contour_area and not folded:
             return _outline(_scaled(spread, area), pieces)
     contour_area, contour = pieces[0]
     return _outline(_scaled(polygon.resample(contour, len(previous)), contour_area), pieces)
@@ -111,6 +121,9 @@ CORNER_TURN = 0.2
 FLAT = 0.05
 # a moved polygon whose area differs from the contour's by more than this has folded
 FOLD_TOLERANCE = 0.05
+# a vertex turning back by more than this (rad) where the previous polygon turned back less
+# is a fold (lattice noise on a straight side turns by ~0.002)
+FOLD_TURN = 0.1
 # a vertex between two edges this close to parallel (|sin of half the turn|) moves along the
 # mean normal only: the tangential part of the edge intersection is ill-conditioned there
 PARALLEL = 0.02
