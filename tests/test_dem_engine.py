@@ -337,3 +337,21 @@ def test_verlet_grid_stays_bounded_with_a_grain_flung_far_away(far):
     assert built[10] == -1 and built[0].shape[0] == near[0].shape[0] == 38
     np.testing.assert_array_equal(built[0], near[0] + 1)
     np.testing.assert_array_equal(built[1], near[1] + 1)
+
+
+def test_a_concave_outline_is_refused_naming_the_grain():
+    """An L-shaped grain (turning back by π/2 at its inner corner): the support climbing of
+    the contact detection needs convex outlines, so the input is refused in one line; a
+    square with lattice-like noise (turning back by 0.03 rad) is accepted."""
+    ell = np.array([[0, 0], [3, 0], [3, 1], [1, 1], [1, 3], [0, 3]], float) * 1e-4
+    square = polygon.square(3e-4, 40)
+    noisy = square.copy()
+    noisy[5] += np.array([-5e-7, 0.0])  # a side vertex nudged in off its line: ±0.03 rad
+    assert -0.05 < polygon.turning(noisy).min() < -0.01
+    for outline, ok in ((polygon.resample(np.vstack([ell, ell[:1]]), 40), False), (noisy, True)):
+        g = dem.polygons(outline[None] - outline.mean(axis=0), SIGMA, [0])
+        if ok:
+            dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+        else:
+            with pytest.raises(dem.DEMError, match=r"^grain 0 \(index 0\) is not convex"):
+                dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)

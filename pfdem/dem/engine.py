@@ -329,12 +329,18 @@ class _Work:
         return grains, walls, contacts
 
 
+# an outline turning back by more than this (rad) at a vertex is concave, not convex with
+# noise (contours of the lattice turn back by at most ~0.035); the supports the contact
+# detection climbs to then stall, and a grain may sink through a wall unseen
+CONCAVE_TURN = 0.1
+
+
 def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) -> None:
-    """Finite, positive state; no overlap deeper than ``overlap_limit`` × the smaller radius
-    between grains (or a grain and a wall) that are not in ``known``: a contact carried over
-    from an earlier relaxation is the DEM's own equilibrium (a small dissolving grain in a
-    force chain, or a frictional packing's heaviest chain, can reach 0.2 R legitimately), a
-    new one that deep is an input error."""
+    """Finite, positive state; convex outlines; no overlap deeper than ``overlap_limit`` × the
+    smaller radius between grains (or a grain and a wall) that are not in ``known``: a
+    contact carried over from an earlier relaxation is the DEM's own equilibrium (a small
+    dissolving grain in a force chain, or a frictional packing's heaviest chain, can reach
+    0.2 R legitimately), a new one that deep is an input error."""
     for name in ("position", "angle", "velocity", "spin"):
         arr = getattr(grains, name).reshape(grains.count, -1)
         bad = ~np.isfinite(arr).all(axis=1)
@@ -347,6 +353,14 @@ def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) 
         if bad.any():
             g = int(np.argmax(bad))
             raise DEMError(f"grain {int(grains.ident[g])} (index {g}): {name} must be > 0")
+    back = -polygon.turning(grains.shape).min(axis=-1)
+    if back.max() > CONCAVE_TURN:
+        g = int(np.argmax(back))
+        raise DEMError(
+            f"grain {int(grains.ident[g])} (index {g}) is not convex: its outline turns back by "
+            f"{back[g]:.3g} rad at a vertex; the contact detection climbs to supports and "
+            "needs convex outlines"
+        )
     i, j, delta = overlaps(grains, walls)
     r = grains.radius
     limit = dem.overlap_limit * np.where(j >= 0, np.minimum(r[i], r[np.maximum(j, 0)]), r[i])
