@@ -1,7 +1,7 @@
 description: >
   Acid dissolution in an oedometer (paper section 3): dissolvable disks or squares at 5 or 15 %
-  of the surface, three seeds each, k0, compacity, vertical strain and contacts by kind as the
-  dissolvable material dissolves.
+  of the surface (two seeds each in the quick profile, ten in the paper profile), k0,
+  compacity, vertical strain and contacts by kind as the dissolvable material dissolves.
 case: oedometer_acid
 columns:
   shape: case_params.sample.dissolvable_shape
