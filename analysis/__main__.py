@@ -144,14 +144,22 @@ def cmd_reproduction(args) -> int:
     if not results.is_dir():
         raise ValueError(f"no results folder at {results}")
     rows = reproduction.report(results)
-    table = reproduction.markdown(rows)
+    figs = reproduction.figures(rows, results)
+    against = reproduction.load_rows(Path(args.against)) if args.against else None
+    if args.figures:
+        figs = reproduction.write_small(figs, Path(args.figures))
+    base = Path(args.out).parent if args.out else Path.cwd()
+    table = reproduction.markdown(rows, figs, base, against)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(table)
     else:
         sys.stdout.write(table)
     if args.html:
-        Path(args.html).write_text(reproduction.html(rows, f"the paper's claims against {results}"))
+        title = f"the paper's claims against {results}"
+        Path(args.html).write_text(reproduction.html(rows, title, figs, against))
+    if args.json:
+        Path(args.json).write_text(reproduction.dump_rows(rows))
     return 0
 
 
@@ -229,7 +237,13 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reproduction", help="the paper's claims against the gathered campaigns")
     r.add_argument("results", help="results folder of a campaign set (e.g. results/)")
     r.add_argument("--out", help="Markdown file to write (default: standard output)")
-    r.add_argument("--html", help="also an HTML page of the table (for the report)")
+    r.add_argument("--html", help="also an HTML page of the table and figures (for the report)")
+    r.add_argument("--figures", help="write the figures, at most 900 px wide, to this folder and "
+                   "link those (e.g. docs/figures)")  # fmt: skip
+    r.add_argument("--json", help="also the rows as JSON (e.g. docs/reproduction.json)")
+    r.add_argument("--against", help="rows stored by --json (the paper profile's, "
+                   "docs/reproduction.json): shown beside these, with how many verdicts "
+                   "agree")  # fmt: skip
     r.set_defaults(func=cmd_reproduction)
     return top
 

@@ -39,6 +39,7 @@ class Row:
     pfdem: str
     verdict: str  # reproduced | differs | not separated | not comparable | not run
     cause: str
+    figure: str = ""  # the campaign figure that shows it, CAMPAIGN/NAME (NAME andrade: the fit)
 
 
 def _interval(values: np.ndarray, digits: int = 3) -> tuple[dict, str]:
@@ -99,7 +100,7 @@ def acid(gathered: xr.Dataset) -> list[Row]:
             where, f"k0 falls more when more of the surface dissolves ({shape}s)",
             "larger decrease at 15 % than at 5 %",
             f"k0(0) − k0(60 %): 5 %: {low[1]}; 15 %: {high[1]}",
-            _order_verdict(low[0], high[0]), "",
+            _order_verdict(low[0], high[0]), "", "acid/k0",
         ))  # fmt: skip
     strain = _at(ds, "vertical_strain", [0.6])[:, 0]
     for fraction in (0.05, 0.15):
@@ -112,7 +113,7 @@ def acid(gathered: xr.Dataset) -> list[Row]:
         rows.append(Row(
             where, f"the strain depends on the dissolvable fraction only ({100 * fraction:g} %)",
             "disks and squares alike", f"strain at 60 %: disks {d[1]}; squares {s[1]}",
-            verdict, "",
+            verdict, "", "acid/k0",
         ))  # fmt: skip
     ud = _at(ds, "contacts_ud", [0.0, 0.15, 0.6])
     for shape, paper_early, paper_late in (("disk", 5.0, 1.0), ("square", 1.5, 1.5)):
@@ -126,7 +127,7 @@ def acid(gathered: xr.Dataset) -> list[Row]:
             where, f"ud contacts lost per % dissolved ({shape}s, 15 %)",
             f"{paper_early:g} per % from 0 to 15 %, {paper_late:g} per % from 15 to 60 %"
             if shape == "disk" else "1–2 per %, one slope",
-            f"0–15 %: {early[1]}; 15–60 %: {late[1]}", verdict, "",
+            f"0–15 %: {early[1]}; 15–60 %: {late[1]}", verdict, "", "acid/contacts",
         ))  # fmt: skip
     uu = _at(ds, "contacts_uu", [0.0, 0.6])
     m = by[("disk", 0.15)] if ("disk", 0.15) in by else np.arange(ds.sizes["run"])
@@ -135,7 +136,7 @@ def acid(gathered: xr.Dataset) -> list[Row]:
         where, "uu contacts stay about constant (disks, 15 %)", "relatively constant",
         f"change from 0 to 60 %: {change[1]} %",
         "not comparable" if not change[0]["n"]
-        else "reproduced" if abs(change[0]["mean"]) <= 10 else "differs", "",
+        else "reproduced" if abs(change[0]["mean"]) <= 10 else "differs", "", "acid/contacts",
     ))  # fmt: skip
     first = ds["dissolvable_left"].isel(iteration=0).values
     grains = int(ds["grains_left"].isel(iteration=0).values.max()) if "grains_left" in ds else 300
@@ -172,7 +173,7 @@ def preparation(gathered: xr.Dataset) -> list[Row]:
         "only after the paper's frictionless preparation: frictional samples change by "
         f"{frictional['mean']:+.2f} and the controls stay flat, so the fast decrease is the "
         "frictionless packing relaxing once friction is on, not the dissolution"
-        if frictional["high"] > frictionless["high"] else "",
+        if frictional["high"] > frictionless["high"] else "", "preparation/k0",
     )]  # fmt: skip
 
 
@@ -210,6 +211,7 @@ def multigrain(gathered: xr.Dataset, andrade: dict | None) -> list[Row]:
             where, f"the grains become less disk-like (mean sphericity, {index})",
             "decreasing over time", f"change over the run: {change[1]}",
             "reproduced" if change[0]["mean"] < 0 else "differs", "",
+            "pressure_solution_multigrain/quantities",
         ))  # fmt: skip
     drift = _interval(np.abs(last["mass_total"].values / first["mass_total"].values - 1.0), 2)
     rows.append(Row(
@@ -217,6 +219,7 @@ def multigrain(gathered: xr.Dataset, andrade: dict | None) -> list[Row]:
         f"|M/M₀ − 1| at the end: {drift[1]}", "differs",
         "pfdem conserves Σ∫η + ∫c at every stage (interface-corrected moves, move-out of "
         "solute); the paper attributes its loss to the windows of its own move and detection",
+        "pressure_solution_multigrain/quantities",
     ))  # fmt: skip
     strain = _interval(last["vertical_strain"].values, 3)
     free = (andrade or {}).get("loglog")
@@ -226,7 +229,7 @@ def multigrain(gathered: xr.Dataset, andrade: dict | None) -> list[Row]:
         where, "the strain tends to an Andrade creep", "approaches the Andrade fit (t^1/3)",
         f"strain at the end {strain[1]}{fit}",
         "reproduced" if free and free["m_low"] <= 1 / 3 <= free["m_high"] else "not comparable",
-        "",
+        "", "pressure_solution_multigrain/andrade",
     ))  # fmt: skip
     return rows
 
@@ -274,7 +277,7 @@ def two_grains(andrade: dict) -> list[Row]:
         "§4 two-grain pressure solution", "the strain tends to an Andrade creep t^1/3",
         "exponent 1/3", f"log–log exponent {fit['m']:.3g} [{fit['m_low']:.3g}, "
         f"{fit['m_high']:.3g}] of the Table 2 run ({fit['window']})",
-        _number_verdict(1 / 3, row), "",
+        _number_verdict(1 / 3, row), "", "pressure_solution/andrade",
     )]  # fmt: skip
 
 
@@ -302,12 +305,13 @@ def discretisation(summary: dict) -> list[Row]:
             "decreasing with the discretisation quality",
             ", ".join(f"{v:g}: {q:.2g}" for v, q in zip(n, iqr, strict=True))
             + f" (late Q3 − Q1 over a loading, {part['runs']} runs)",
-            "reproduced" if falls else "differs", cause,
+            "reproduced" if falls else "differs", cause, "discretisation/k0_noise",
         ))  # fmt: skip
     return rows
 
 
-def _choice_rows(summary: dict, where: str, claim: str, paper: str, unit: str) -> list[Row]:
+def _choice_rows(summary: dict, where: str, claim: str, paper: str, unit: str,
+                 figure: str) -> list[Row]:
     parts = summary.get("groups", {"": summary})
     rows = []
     for label, part in parts.items():
@@ -320,7 +324,7 @@ def _choice_rows(summary: dict, where: str, claim: str, paper: str, unit: str) -
         cause = "" if agrees else _step_cause(part) if "pairs" in part else _rev_cause(part)
         rows.append(Row(
             where, claim + (f" — {label}" if label else ""), paper,
-            text, "reproduced" if agrees else "differs", cause,
+            text, "reproduced" if agrees else "differs", cause, figure,
         ))  # fmt: skip
     return rows
 
@@ -357,46 +361,202 @@ def report(results: Path) -> list[Row]:
         rows += discretisation(json.loads(study.read_text()))
     else:
         rows.append(Row("appendix A discretisation", "k0 noise against n", "", "", "not run", ""))
-    for name, where, claim, paper, unit in (
-        ("rev", "appendix D.1", "representative grain count (REV)", "200 grains", " grains"),
-        ("rts", "appendix D.2", "representative radius step", "0.5 % of R̄", ""),
+    for name, where, claim, paper, unit, figure in (
+        ("rev", "appendix D.1", "representative grain count (REV)", "200 grains", " grains",
+         "rev/k0_spread"),
+        ("rts", "appendix D.2", "representative radius step", "0.5 % of R̄", "", "rts/k0_deviation"),
     ):
         path = results / name / "summary.json"
         if path.exists():
-            rows += _choice_rows(json.loads(path.read_text()), where, claim, paper, unit)
+            rows += _choice_rows(json.loads(path.read_text()), where, claim, paper, unit, figure)
         else:
             rows.append(Row(where, claim, paper, "", "not run", ""))
     return rows
+
+
+CAMPAIGNS = Path(__file__).resolve().parents[1] / "campaigns"
+
+
+@dataclass(frozen=True, slots=True)
+class Figure:
+    """A campaign figure the rows rest on, with pfdem's caption and the paper's beside it."""
+
+    key: str  # CAMPAIGN/NAME, as in Row.figure
+    path: Path  # the PNG under the results folder
+    caption: str
+    paper_figure: str  # "Fig. 11": the paper's figure it reproduces ("" if none)
+    paper_caption: str
+    claims: tuple[str, ...]
+
+
+def figures(rows: list[Row], results: Path, campaigns: Path = CAMPAIGNS) -> list[Figure]:
+    """The figures the rows name, in the rows' order, that exist under ``results``; captions
+    from the campaign definitions (``campaigns/<name>/campaign.yaml``)."""
+    import yaml
+
+    out: dict[str, Figure] = {}
+    for row in rows:
+        if not row.figure:
+            continue
+        if row.figure in out:
+            out[row.figure] = replace(out[row.figure], claims=(*out[row.figure].claims, row.claim))
+            continue
+        name, figure = row.figure.split("/")
+        folder = "pictures" if figure == "andrade" else "figures"
+        path = results / name / folder / f"{figure}.png"
+        if not path.is_file():
+            continue
+        definition = campaigns / name / "campaign.yaml"
+        spec = yaml.safe_load(definition.read_text()) if definition.is_file() else {}
+        entry = (spec.get("andrade") or {}) if figure == "andrade" else next(
+            (f for f in spec.get("figures", []) if f["name"] == figure), {})  # fmt: skip
+        caption = entry.get("caption", "") if figure != "andrade" else (
+            "Vertical strain of the first run against time (log-log) with the paper's, the "
+            "log-log and the free Andrade fits; right, the grain, solute and total quantities.")
+        paper = entry.get("paper", {})
+        out[row.figure] = Figure(row.figure, path, caption.strip(), paper.get("figure", ""),
+                                 paper.get("caption", "").strip(), (row.claim,))  # fmt: skip
+    return list(out.values())
+
+
+def write_small(figs: list[Figure], folder: Path, width: int = 900) -> list[Figure]:
+    """Copies of the figures at most ``width`` pixels wide in ``folder`` (for the docs),
+    named CAMPAIGN_NAME.png; the figures with their paths there."""
+    from PIL import Image
+
+    folder.mkdir(parents=True, exist_ok=True)
+    out = []
+    for fig in figs:
+        target = folder / (fig.key.replace("/", "_") + ".png")
+        with Image.open(fig.path) as image:
+            image.thumbnail((width, 10 * width))
+            image.save(target, optimize=True)
+        out.append(replace(fig, path=target))
+    return out
+
+
+def load_rows(path: Path) -> list[Row]:
+    """Rows written by :func:`dump_rows` to a file (a stored table, e.g. the paper profile's)."""
+    return load_rows_text(Path(path).read_text())
+
+
+def load_rows_text(text: str) -> list[Row]:
+    rows = json.loads(text)
+    if not isinstance(rows, list) or not all(isinstance(r, dict) for r in rows):
+        raise ValueError("a stored reproduction table is a JSON list of rows")
+    fields = set(Row.__dataclass_fields__)
+    missing = sorted({name for row in rows for name in fields - set(row)} - {"figure"})
+    if missing:
+        raise ValueError(f"a stored reproduction row lacks {', '.join(missing)}")
+    return [Row(**{k: str(v) for k, v in row.items() if k in fields}) for row in rows]
+
+
+def dump_rows(rows: list[Row]) -> str:
+    from dataclasses import asdict
+
+    return json.dumps([asdict(r) for r in rows], indent=1, ensure_ascii=False) + "\n"
+
+
+def _stored(rows: list[Row], against: list[Row] | None) -> list[Row | None]:
+    """For each row, the stored row of the same claim (None without one)."""
+    if against is None:
+        return []
+    by_claim = {(r.where, r.claim): r for r in against}
+    return [by_claim.get((r.where, r.claim)) for r in rows]
+
+
+def agreement(rows: list[Row], against: list[Row]) -> str:
+    """One sentence: on how many claims these rows give the stored table's verdict."""
+    pairs = [(r, s) for r, s in zip(rows, _stored(rows, against), strict=True)
+             if s is not None and r.verdict != "not run"]  # fmt: skip
+    same_verdict = [r for r, s in pairs if r.verdict == s.verdict]
+    other = [f"{r.claim} ({r.verdict} here, {s.verdict} there)" for r, s in pairs
+             if r.verdict != s.verdict]  # fmt: skip
+    text = (f"This table gives the stored paper profile's verdict on {len(same_verdict)} of "
+            f"{len(pairs)} claims")  # fmt: skip
+    return text + (": not on " + "; ".join(other) + "." if other else ".")
 
 
 def _unexplained(row: Row) -> str:
     return "not yet established by a run" if row.verdict == "differs" else ""
 
 
-def html(rows: list[Row], title: str) -> str:
-    """The rows as a small self-contained HTML page."""
+HEAD = ("where", "claim", "paper", "pfdem", "verdict", "cause of a difference")
+STORED = "paper profile (docs/reproduction.md)"
+
+
+def _cells(row: Row, stored: Row | None, with_stored: bool) -> list[str]:
+    cells = [row.where, row.claim, row.paper, row.pfdem, row.verdict,
+             row.cause or _unexplained(row)]  # fmt: skip
+    if with_stored:
+        cells.append(f"{stored.pfdem} ({stored.verdict})" if stored else "—")
+    return cells
+
+
+def _figure_html(fig: Figure) -> str:
+    """One figure, embedded, with pfdem's caption and the paper's beside it."""
+    import base64
     from html import escape
 
-    head = "".join(f"<th>{h}</th>" for h in ("where", "claim", "paper", "pfdem", "verdict",
-                                             "cause of a difference"))  # fmt: skip
-    body = "".join(
-        "<tr>" + "".join(f"<td>{escape(v)}</td>" for v in (r.where, r.claim, r.paper, r.pfdem))
-        + f"<td><b>{escape(r.verdict)}</b></td><td>{escape(r.cause or _unexplained(r))}</td></tr>"
-        for r in rows
-    )  # fmt: skip
+    paper = f" — the paper, {escape(fig.paper_figure)}" if fig.paper_figure else ""
+    image = base64.b64encode(fig.path.read_bytes()).decode()
+    captions = f"<p><b>pfdem:</b> {escape(fig.caption)}</p>"
+    if fig.paper_figure:
+        captions += (f"<p><b>The paper, {escape(fig.paper_figure)}:</b> "
+                     f"{escape(fig.paper_caption)}</p>")
+    return (f"<h4>{escape(fig.key)}{paper}</h4><p>For: {escape('; '.join(fig.claims))}</p>"
+            f"<table><tr><td width='60%'><img style='max-width:100%' "
+            f"src='data:image/png;base64,{image}'/></td><td valign='top'>{captions}</td></tr>"
+            "</table>")  # fmt: skip
+
+
+def html(rows: list[Row], title: str, figs: list[Figure] = (),
+         against: list[Row] | None = None) -> str:
+    """The rows as a self-contained HTML page, the figures embedded beside the paper's captions
+    and, with ``against``, the stored paper profile's numbers in a last column."""
+    from html import escape
+
+    stored = _stored(rows, against)
+    head = "".join(f"<th>{h}</th>" for h in HEAD + ((STORED,) if stored else ()))
+    body = ""
+    for k, row in enumerate(rows):
+        cells = [escape(c) for c in _cells(row, stored[k] if stored else None, bool(stored))]
+        cells[4] = f"<b>{cells[4]}</b>"
+        body += "<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>"
+    intro = f"<p>{escape(agreement(rows, against))}</p>" if against is not None else ""
+    pictures = "".join(_figure_html(fig) for fig in figs)
     return (f"<!doctype html><html><head><meta charset='utf-8'><title>{escape(title)}</title>"
-            f"</head><body><h3>{escape(title)}</h3><table border='1' cellpadding='3'>"
-            f"<tr>{head}</tr>{body}</table></body></html>\n")  # fmt: skip
+            f"</head><body><h3>{escape(title)}</h3>{intro}<table border='1' cellpadding='3'>"
+            f"<tr>{head}</tr>{body}</table>"
+            + (f"<h3>The figures, beside the paper's captions</h3>{pictures}" if figs else "")
+            + "</body></html>\n")  # fmt: skip
 
 
-def markdown(rows: list[Row]) -> str:
-    """The rows as a Markdown table."""
-    head = ("| where | claim | paper | pfdem | verdict | cause of a difference |\n"
-            "|---|---|---|---|---|---|\n")
+def markdown(rows: list[Row], figs: list[Figure] = (), base: Path | None = None,
+             against: list[Row] | None = None) -> str:
+    """The rows as a Markdown table; with ``figs``, a section of the figures (linked relative
+    to ``base``, the folder of the Markdown file) beside the paper's captions."""
+    import os
+
+    stored = _stored(rows, against)
+    names = HEAD + ((STORED,) if stored else ())
 
     def cell(text: str) -> str:
         return text.replace("|", "\\|")
-    return head + "".join(
-        f"| {cell(r.where)} | {cell(r.claim)} | {cell(r.paper)} | {cell(r.pfdem)} | "
-        f"**{r.verdict}** | {cell(r.cause or _unexplained(r))} |\n" for r in rows
-    )
+
+    lines = ["| " + " | ".join(names) + " |", "|" + "---|" * len(names)]
+    for k, row in enumerate(rows):
+        cells = [cell(c) for c in _cells(row, stored[k] if stored else None, bool(stored))]
+        cells[4] = f"**{cells[4]}**"
+        lines.append("| " + " | ".join(cells) + " |")
+    text = (agreement(rows, against) + "\n\n" if against is not None else "") + "\n".join(lines)
+    if figs:
+        text += "\n\n## The figures, beside the paper's captions\n"
+        for fig in figs:
+            link = os.path.relpath(fig.path, base) if base is not None else str(fig.path)
+            text += (f"\n### {fig.key}" + (f" — the paper's {fig.paper_figure}" if fig.paper_figure
+                     else "") + f"\n\nFor: {'; '.join(fig.claims)}.\n\n![{fig.key}]({link})\n\n"
+                     f"**pfdem:** {fig.caption}\n")  # fmt: skip
+            if fig.paper_figure:
+                text += f"\n**The paper, {fig.paper_figure}:** {fig.paper_caption}\n"
+    return text + "\n"

@@ -1,6 +1,15 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: one campaign (campaigns/<name>/campaign.yaml); its run sheet is campaigns/<name>/runs.tsv
 type: object
+$defs:
+  paper:
+    type: object
+    description: the paper's figure this one reproduces, and its caption quoted (shown beside pfdem's)
+    properties:
+      figure: {type: string, description: "its number in the paper, e.g. Fig. 11"}
+      caption: {type: string}
+    required: [figure, caption]
+    additionalProperties: false
 properties:
   description: {type: string}
   case: {type: string, description: the pfdem case every run of the campaign runs}
@@ -36,6 +45,7 @@ properties:
         name: {type: string, pattern: "^[a-z0-9_]+$"}
         kind: {enum: [curves, runs, compare, spread, deviation, quartiles, noise, trace]}
         caption: {type: string}
+        paper: {$ref: "#/$defs/paper"}
         variables: {type: array, items: {type: string}, minItems: 1}
         variable: {type: string}
         parameter: {type: string}
@@ -132,6 +142,7 @@ properties:
     description: Andrade creep fit (JSON + log-log figure) of the first run of the campaign
     properties:
       late: {type: number, exclusiveMinimum: 0, maximum: 1, description: late part of the time span fitted}
+      paper: {$ref: "#/$defs/paper"}
     additionalProperties: false
   pictures:
     type: boolean

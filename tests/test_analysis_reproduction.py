@@ -63,3 +63,33 @@ def test_the_discretisation_row_finds_the_falling_noise_and_names_the_smoothing(
     plain, smoothed = reproduction.discretisation(summary)
     assert plain.verdict == "reproduced" and smoothed.verdict == "differs"
     assert "0.0011 at 20 vertices, against 0.013 without" in smoothed.cause
+
+
+def test_figures_come_with_the_paper_captions_and_a_stored_table_is_compared(tmp_path):
+    """The acid rows name the acid figures; each is found under the results with pfdem's and
+    the paper's captions (from the campaign definition), linked from the Markdown, embedded in
+    the HTML; against a stored table the verdicts that differ are named."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = reproduction.acid(_acid())
+    assert {r.figure for r in rows} == {"acid/k0", "acid/contacts", ""}
+    for name in ("k0", "contacts"):
+        (tmp_path / "acid" / "figures").mkdir(parents=True, exist_ok=True)
+        plt.figure(figsize=(4, 3)).savefig(tmp_path / "acid" / "figures" / f"{name}.png", dpi=100)
+    figs = reproduction.figures(rows, tmp_path)
+    assert [f.key for f in figs] == ["acid/k0", "acid/contacts"]
+    assert figs[0].paper_figure == "Fig. 11" and figs[0].paper_caption.startswith("Mean evolution")
+    assert "k0 falls more when more of the surface dissolves (disks)" in figs[0].claims
+    small = reproduction.write_small(figs, tmp_path / "docs" / "figures", width=200)
+    assert matplotlib.image.imread(small[0].path).shape[1] == 200
+    stored = reproduction.load_rows_text(reproduction.dump_rows(
+        [reproduction.replace(r, verdict="differs") if "squares" in r.claim else r for r in rows]))
+    text = reproduction.markdown(rows, small, tmp_path / "docs", stored)
+    assert "](figures/acid_k0.png)" in text and "**The paper, Fig. 11:** Mean evolution" in text
+    assert text.startswith(f"This table gives the stored paper profile's verdict on {len(rows) - 2}")
+    assert "(reproduced here, differs there)" in text
+    page = reproduction.html(rows, "t", figs, stored)
+    assert page.count("data:image/png;base64,") == 2

@@ -13,6 +13,12 @@ profiles:
   paper: {case_profile: paper, runtime: 600, mem_mb: 4000}
 figures:
   - name: k0
+    paper:
+      figure: Fig. 11
+      caption: >
+        Mean evolution of k0 (top), of the compacity (left) and the vertical strain (right) with
+        the dissolution of the dissolvable material, considering dissolvable grains as disks or as
+        squares. Two ratios of the dissolvable surface over the total surface are studied.
     kind: curves
     caption: >
       k0, compacity and vertical strain against the dissolved fraction of the dissolvable
@@ -23,6 +29,12 @@ figures:
     step: 0.02
     by: [shape, fraction]
   - name: contacts
+    paper:
+      figure: Fig. 12
+      caption: >
+        Evolutions of contact distribution with the dissolution of the dissolvable material,
+        considering dissolvable grains as disks or as squares. Two ratios of the dissolvable
+        surface over the total surface are studied.
     kind: curves
     caption: >
       Contacts undissolvable-undissolvable, undissolvable-dissolvable and

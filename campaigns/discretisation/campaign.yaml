@@ -36,18 +36,34 @@ profiles:
     mem_mb: 2000
 figures:
   - name: overlap_error
+    paper:
+      figure: Figs. A.2 and A.3
+      caption: >
+        Influence of the grain discretization on the overlap estimation. / Influence of the grain
+        discretization on the overlap estimation for different solicitations. Only the first and
+        the third quartiles of each data set are plotted.
     kind: quartiles
     caption: Overlap estimation on n-gons inscribed in disks of radius R (paper figures "Influence n border overlap") - median and Q1-Q3 band over 100 random rotations of the relative error (estimated - true)/true overlap against the number of vertices n, grain-grain (left) and grain-wall (right), one colour per true overlap / R; an undetected contact counts as -1.
     variables: [overlap_error_gg, overlap_error_gw]
     x: n_vertices
     hue: overlap_true
   - name: loading_trace
+    paper:
+      figure: Fig. A.4
+      caption: >
+        Evolution with time of the total kinetic energy, the coefficient k0 = σ_II/σ_I, the upper
+        wall position and the force applied on the upper wall for different numbers of vertices.
     kind: trace
     caption: Loading of the discretised sample, first sample run (paper figure "Trackers Sample Discretization") - kinetic energy, k0, box height and vertical stress against the DEM time of each loading, one colour per number of vertices n.
     variables: [kinetic_energy, k0, box_height, sigma_I]
     x: dem_time
     hue: n_vertices
   - name: k0_noise
+    paper:
+      figure: Fig. A.5
+      caption: >
+        Statistical analysis about the noise of the coefficient k0 = σ_II/σ_I for different
+        numbers of vertices.
     kind: noise
     caption: Noise of the loading (paper figure "Trackers Sample Discretization Stat") - Q3 - Q1 of k0 and of the kinetic energy over the second half of each loading against the number of vertices n, mean and inter-quartile band over the sample runs, one colour per smoothing (0 and 0 is the paper's plain common plane).
     variables: [k0, kinetic_energy]

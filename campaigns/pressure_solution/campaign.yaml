@@ -17,6 +17,15 @@ profiles:
   paper: {case_profile: paper, set: {run.max_iterations: 1000, run.fields_every: 20}, runtime: 240, mem_mb: 4000}
 figures:
   - name: strain
+    paper:
+      figure: Figs. 15, 17 and 18
+      caption: >
+        Evolution of the vertical strain with times (left) and fit with the Andrade creep law
+        (right). / Evolution of the chemical, mechanical and total energy at the center point of
+        the sample (always in the contact area). / Evolution of the grains and solute quantities
+        (first steps have been removed to facilitate the curve reading): a) A decrease in the
+        grain quantity leads to an increase in the solute one. b) The conservation of the mass is
+        verified.
     kind: curves
     caption: >
       Vertical strain, centre energies (mechanical, chemical) and the mass of grains plus solute
@@ -26,6 +35,10 @@ figures:
     step: 1.0
     by: [overlap, chi, kappa_c, separation, move_out]
   - name: sphericity
+    paper:
+      figure: Fig. 16
+      caption: >
+        Evolution of different indices to appreciate the sphericity of the grain 1.
     kind: curves
     caption: >
       The five sphericity indices of grain 1 (Zheng and Hryciw 2015) against time.
@@ -33,5 +46,13 @@ figures:
     axis: time
     step: 1.0
     by: [overlap, chi, kappa_c, separation, move_out]
-andrade: {late: 0.5}
+andrade:
+  late: 0.5
+  paper:
+    figure: Figs. 15 and 18
+    caption: >
+      Evolution of the vertical strain with times (left) and fit with the Andrade creep law
+      (right). / Evolution of the grains and solute quantities (first steps have been removed to
+      facilitate the curve reading): a) A decrease in the grain quantity leads to an increase in
+      the solute one. b) The conservation of the mass is verified.
 pictures: true

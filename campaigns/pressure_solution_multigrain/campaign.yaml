@@ -11,6 +11,10 @@ profiles:
   paper: {case_profile: paper, set: {run.fields_every: 5}, runtime: 60, mem_mb: 4000}
 figures:
   - name: strain
+    paper:
+      figure: Fig. 21
+      caption: >
+        Evolution of the vertical strain and the sample compacity.
     kind: curves
     caption: >
       Vertical strain, compacity (both definitions) and k0 of the 30-grain sample against time,
@@ -19,6 +23,12 @@ figures:
     axis: time
     step: 0.05
   - name: quantities
+    paper:
+      figure: Figs. 20 and 23
+      caption: >
+        Evolution of different mean indices to appreciate the sphericity of the grains. /
+        Evolution of the grains and solute quantities. a small loss of mass (because of the grain
+        displacement and detection algorithms) is detected.
     kind: curves
     caption: >
       Mean sphericities and the integrals of the grains (sum of eta), of the solute and of
@@ -26,5 +36,12 @@ figures:
     variables: [mean_sphericity_area, mean_sphericity_circle_ratio, eta_integral, solute_integral, mass_total]
     axis: time
     step: 0.05
-andrade: {late: 0.5}
+andrade:
+  late: 0.5
+  paper:
+    figure: Figs. 22 and 23
+    caption: >
+      Comparison between the numerical results and the Andrade creep law for the evolution of
+      strain with time. / Evolution of the grains and solute quantities. a small loss of mass
+      (because of the grain displacement and detection algorithms) is detected.
 pictures: true

@@ -32,12 +32,21 @@ profiles:
     mem_mb: 2000
 figures:
   - name: k0
+    paper:
+      figure: Fig. D.2
+      caption: >
+        Mean curves for different numbers of grains in the sample.
     kind: curves
     caption: REV, mean curves (paper figure "Mean REV") - k0, compacity and vertical strain against the dissolved fraction of the dissolvable surface, mean and inter-quartile band over seeds, one colour per grain count N.
     variables: [k0, compacity, vertical_strain]
     step: 0.02
     by: [grains, rotation]
   - name: k0_runs
+    paper:
+      figure: Fig. D.1
+      caption: >
+        All curves of the preliminary campaign sorted following the number of grains in the
+        sample.
     kind: runs
     caption: REV, all curves (paper figure "All curves REV") - k0 of every run against the dissolved fraction, one panel per grain count N.
     variable: k0
@@ -51,6 +60,11 @@ figures:
     by: [grains, rotation]
     panels: group
   - name: k0_spread
+    paper:
+      figure: Fig. D.3
+      caption: >
+        Statistical study to justify that a sample with 200 grains is a representative equivalent
+        volume.
     kind: spread
     caption: REV statistics (paper figure "Stat REV") - inter-quartile spread Q3 - Q1 over seeds of k0, averaged over the dissolved fraction where every seed of the N reaches, against the grain count N, with its 95 % bootstrap interval over seeds and the number of seeds n of each point, one line per rotation setting; dashed line the tolerance 0.05 of the summary.
     variable: k0

@@ -35,12 +35,20 @@ profiles:
     mem_mb: 2000
 figures:
   - name: k0
+    paper:
+      figure: Fig. D.5
+      caption: >
+        Mean curves for different radius reduction.
     kind: curves
     caption: RTS, mean curves (paper figure "Mean RTS") - k0, compacity and vertical strain against the dissolved fraction, mean and inter-quartile band over seeds, one colour per radius step (fraction of the initial mean radius lost per iteration).
     variables: [k0, compacity, vertical_strain]
     step: 0.01
     by: [radius_step, rotation]
   - name: k0_runs
+    paper:
+      figure: Fig. D.4
+      caption: >
+        All curves of the preliminary campaign sorted following radius reduction.
     kind: runs
     caption: RTS, all curves (paper figure "All curves RTS") - k0 of every run against the dissolved fraction, one panel per radius step.
     variable: k0
@@ -54,6 +62,11 @@ figures:
     by: [radius_step, rotation]
     panels: group
   - name: k0_spread
+    paper:
+      figure: Fig. D.6
+      caption: >
+        Statistical study to justify that 0.5 % of the initial mean radius dissolved at each
+        iteration is a representative time step.
     kind: spread
     caption: RTS statistics (paper figure "Stat RTS") - inter-quartile spread Q3 - Q1 over seeds of k0, averaged over the dissolved fraction where every seed of the step reaches, against the radius step, with its 95 % bootstrap interval and the number of seeds n, one line per rotation setting; dashed line the tolerance 0.05.
     variable: k0
@@ -62,6 +75,11 @@ figures:
     tolerance: 0.05
     by: [rotation]
   - name: k0_deviation
+    paper:
+      figure: Fig. D.6
+      caption: >
+        Statistical study to justify that 0.5 % of the initial mean radius dissolved at each
+        iteration is a representative time step.
     kind: deviation
     caption: RTS, paired on the same samples - for each radius step, the largest difference of k0 to the finest step's run of the same seed at the equilibrium states of the first 10 % dissolved (mean over seeds, 95 % Student-t interval, n pairs), with the spread over independent samples (grey), one panel per rotation setting; dashed line the tolerance 0.05 of the summary.
     variable: k0

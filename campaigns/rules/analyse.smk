@@ -122,6 +122,7 @@ rule andrade:
                       subcategory="pictures of the first run", caption="../report/andrade.rst"),
     params:
         late=lambda wc: campaign(wc)["definition"]["andrade"].get("late", 0.5),
+        paper=lambda wc: paper_caption(campaign(wc)["definition"]["andrade"]),
     conda:
         "../envs/pfdem.yaml"
     log:
@@ -144,6 +145,8 @@ rule reproduction:
                     caption="../report/reproduction.rst"),
     params:
         results=lambda wildcards, output: Path(output.md).parent,
+        against=(shlex.join(["--against", str(STORED_REPRODUCTION)])
+                 if PROFILE != "paper" and STORED_REPRODUCTION.is_file() else ""),
     conda:
         "../envs/pfdem.yaml"
     log:
@@ -153,5 +156,5 @@ rule reproduction:
         mem_mb=2000,
     shell:
         "python -m analysis reproduction {params.results:q} --out {output.md:q} "
-        "--html {output.html:q} "
+        "--html {output.html:q} {params.against} "
         "> {log:q} 2>&1"

@@ -69,7 +69,7 @@ def figure_spec(wildcards):
     """The figure's spec (its entry of 'figures:') as JSON, for ``python -m analysis figure``."""
     spec = next(f for f in campaign(wildcards)["definition"].get("figures", [])
                 if f["name"] == wildcards.figure)
-    return json.dumps({k: v for k, v in spec.items() if k not in ("name", "caption")})
+    return json.dumps({k: v for k, v in spec.items() if k not in ("name", "caption", "paper")})
 
 
 def summary_spec(wildcards):
@@ -78,16 +78,27 @@ def summary_spec(wildcards):
 
 
 def caption(name, figure):
+    """The figure's caption, and the paper's caption of the figure it reproduces beside it."""
     spec = next(f for f in CAMPAIGNS[name]["definition"]["figures"] if f["name"] == figure)
-    return spec["caption"]
+    return spec["caption"] + paper_caption(spec)
+
+
+def paper_caption(spec):
+    paper = spec.get("paper")
+    return f"\n\n**The paper, {paper['figure']}:** {paper['caption']}" if paper else ""
 
 
 def reproduction_inputs(name):
-    """What the reproduction table reads of campaign ``name``: its gathered runs, its summary
-    and its Andrade fit, where it has them."""
+    """What the reproduction table reads of campaign ``name``: its gathered runs, its summary,
+    its Andrade fit and the figures that reproduce one of the paper's, where it has them."""
     definition = CAMPAIGNS[name]["definition"]
     return (["gathered.nc"] + (["summary.json"] if "summary" in definition else [])
-            + (["andrade.json"] if "andrade" in definition else []))
+            + (["andrade.json", "pictures/andrade.png"] if "andrade" in definition else [])
+            + [f"figures/{f['name']}.png" for f in definition.get("figures", []) if "paper" in f])
+
+
+# the paper profile's reproduction rows of this version, shown beside another profile's
+STORED_REPRODUCTION = Path(workflow.basedir) / "docs" / "reproduction.json"
 
 
 def campaign_targets(name):
