@@ -6,9 +6,12 @@ that none has yet). The verdict rules are mechanical, so a reader can check them
 
 - a number the paper gives ("around 5 contacts per %"): *reproduced* when it lies in pfdem's
   interval or within 30 % of pfdem's mean, else *differs*;
-- an ordering ("a stronger reduction at 15 %"): *reproduced* when pfdem's intervals are in
-  that order and do not overlap, *not separated* when they overlap, *differs* when pfdem's
-  means are in the other order;
+- an ordering ("a stronger reduction at 15 %"): *reproduced* when the 95 % Welch interval of
+  the difference of pfdem's means lies on the paper's side of 0, *not separated* when it
+  contains 0, *differs* when the means are in the other order (two groups' own intervals
+  may overlap and still differ: the difference's interval says whether they do);
+- a likeness ("disks and squares alike"): *reproduced* when that interval contains 0,
+  *differs* when it does not;
 - a campaign that has not been run at the paper's size: *not run*.
 
 Percentages of dissolution are percentage points of the dissolvable surface dissolved.
@@ -24,7 +27,7 @@ import numpy as np
 import xarray as xr
 
 from analysis.gather import groups, on_axis
-from analysis.stats import mean_interval, same
+from analysis.stats import difference_interval, mean_interval, same
 
 AXIS = "dissolved_fraction"
 
@@ -60,13 +63,21 @@ def _number_verdict(paper: float, row: dict) -> str:
     return "reproduced" if inside or near else "differs"
 
 
-def _order_verdict(smaller: dict, larger: dict) -> str:
-    """The paper says ``smaller`` < ``larger``."""
-    if not (smaller["n"] and larger["n"]):
+def _difference(smaller: np.ndarray, larger: np.ndarray, digits: int = 3) -> tuple[dict, str]:
+    """The Welch interval of mean(larger) − mean(smaller), and its text."""
+    row = difference_interval(smaller, larger)
+    if not (row["n_a"] and row["n_b"]):
+        return row, "—"
+    return row, f"{row['mean']:.{digits}g} [{row['low']:.{digits}g}, {row['high']:.{digits}g}]"
+
+
+def _order_verdict(difference: dict) -> str:
+    """The paper says the difference of the means is positive."""
+    if not (difference["n_a"] and difference["n_b"]):
         return "not comparable"
-    if smaller["mean"] >= larger["mean"]:
+    if difference["mean"] <= 0:
         return "differs"
-    return "reproduced" if smaller["high"] < larger["low"] else "not separated"
+    return "reproduced" if difference["low"] > 0 else "not separated"
 
 
 def _at(gathered: xr.Dataset, var: str, points: list[float]) -> np.ndarray:
@@ -90,29 +101,34 @@ def acid(gathered: xr.Dataset) -> list[Row]:
     where = "§3 acid oedometer"
     by = {key: members for key, members in groups(ds, ["shape", "fraction"])}
     k0 = _at(ds, "k0", [0.0, 0.6])
-    drop = {key: _interval(k0[m, 0] - k0[m, 1]) for key, m in by.items()}
+    drops = {key: k0[m, 0] - k0[m, 1] for key, m in by.items()}
     rows = []
     for shape in ("disk", "square"):
-        if (shape, 0.05) not in drop or (shape, 0.15) not in drop:
+        if (shape, 0.05) not in drops or (shape, 0.15) not in drops:
             continue
-        low, high = drop[(shape, 0.05)], drop[(shape, 0.15)]
+        low, high = drops[(shape, 0.05)], drops[(shape, 0.15)]
+        difference = _difference(low, high)
         rows.append(Row(
             where, f"k0 falls more when more of the surface dissolves ({shape}s)",
             "larger decrease at 15 % than at 5 %",
-            f"k0(0) − k0(60 %): 5 %: {low[1]}; 15 %: {high[1]}",
-            _order_verdict(low[0], high[0]), "", "acid/k0",
+            f"k0(0) − k0(60 %): 5 %: {_interval(low)[1]}; 15 %: {_interval(high)[1]}; "
+            f"15 % − 5 %: {difference[1]}",
+            _order_verdict(difference[0]), "", "acid/k0",
         ))  # fmt: skip
     strain = _at(ds, "vertical_strain", [0.6])[:, 0]
     for fraction in (0.05, 0.15):
         if ("disk", fraction) not in by or ("square", fraction) not in by:
             continue
-        d, s = (_interval(strain[by[(k, fraction)]], 3) for k in ("disk", "square"))
-        apart = d[0]["high"] < s[0]["low"] or s[0]["high"] < d[0]["low"]
+        disks, squares = (strain[by[(k, fraction)]] for k in ("disk", "square"))
+        d, s = _interval(disks), _interval(squares)
+        difference = _difference(disks, squares)
+        apart = difference[0]["low"] > 0 or difference[0]["high"] < 0
         verdict = ("not comparable" if not (d[0]["n"] and s[0]["n"])
                    else "differs" if apart else "reproduced")  # fmt: skip
         rows.append(Row(
             where, f"the strain depends on the dissolvable fraction only ({100 * fraction:g} %)",
-            "disks and squares alike", f"strain at 60 %: disks {d[1]}; squares {s[1]}",
+            "disks and squares alike",
+            f"strain at 60 %: disks {d[1]}; squares {s[1]}; squares − disks {difference[1]}",
             verdict, "", "acid/k0",
         ))  # fmt: skip
     ud = _at(ds, "contacts_ud", [0.0, 0.15, 0.6])

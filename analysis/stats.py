@@ -351,6 +351,25 @@ def mean_interval(values: np.ndarray, confidence: float = 0.95) -> dict:
     return {"n": n, "mean": mean, "low": mean - half, "high": mean + half}
 
 
+def difference_interval(a: np.ndarray, b: np.ndarray, confidence: float = 0.95) -> dict:
+    """n of each, the difference of the means mean(b) − mean(a) of the finite values and its
+    Welch ``confidence`` interval (unequal variances, Welch–Satterthwaite degrees of
+    freedom); NaN bounds below two values in either. Two groups' intervals that overlap can
+    still differ: this interval, not their overlap, says whether they do."""
+    a, b = (np.asarray(v, float) for v in (a, b))
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    out = {"n_a": len(a), "n_b": len(b), "mean": np.nan, "low": np.nan, "high": np.nan}
+    if len(a) == 0 or len(b) == 0:
+        return out
+    out["mean"] = float(b.mean() - a.mean())
+    if len(a) < 2 or len(b) < 2:
+        return out
+    if a.std() == 0.0 and b.std() == 0.0:
+        return out | {"low": out["mean"], "high": out["mean"]}
+    welch = scipy_stats.ttest_ind(b, a, equal_var=False).confidence_interval(confidence)
+    return out | {"low": float(welch.low), "high": float(welch.high)}
+
+
 def _at_table(
     values: np.ndarray, ds: xr.Dataset, names: list[str], axis: str,
     at_values: Sequence[float], confidence: float,

@@ -93,3 +93,18 @@ def test_figures_come_with_the_paper_captions_and_a_stored_table_is_compared(tmp
     assert "(reproduced here, differs there)" in text
     page = reproduction.html(rows, "t", figs, stored)
     assert page.count("data:image/png;base64,") == 2
+
+
+def test_an_ordering_is_judged_on_the_interval_of_the_difference():
+    """Groups whose own 95 % intervals overlap can still be ordered: 10 values each, means 0
+    and 1, standard deviations 1 (own half-widths 0.72, Welch difference interval ±0.94)."""
+    from analysis.stats import difference_interval, mean_interval
+
+    base = np.linspace(-1.0, 1.0, 10)
+    a, b = base / base.std(ddof=1), 1.0 + base / base.std(ddof=1)
+    assert mean_interval(a)["high"] > mean_interval(b)["low"]  # the own intervals overlap
+    difference = difference_interval(a, b)
+    assert abs(difference["mean"] - 1.0) < 1e-12 and 0.0 < difference["low"] < 0.1
+    assert reproduction._order_verdict(difference) == "reproduced"
+    assert reproduction._order_verdict(difference_interval(b, a)) == "differs"
+    assert reproduction._order_verdict(difference_interval(a, a + 0.1)) == "not separated"
