@@ -203,18 +203,25 @@ class _Work:
         self.grains, self.walls = grains, walls
         ygg, ggg, ygw, ggw = effective_moduli(material)
         r_mean = float(grains.radius.mean())
-        prm = np.zeros(kernels.N_PRM)
-        prm[kernels.DT], prm[kernels.Y_GG], prm[kernels.G_GG] = dt, ygg, ggg
-        prm[kernels.Y_GW], prm[kernels.G_GW] = ygw, ggw
-        prm[kernels.MU_GG], prm[kernels.MU_GW] = dem.friction_grain_grain, dem.friction_grain_wall
-        prm[kernels.DAMP] = damping_coefficient(dem.restitution)
-        prm[kernels.GX], prm[kernels.GY] = dem.gravity
-        prm[kernels.SKIN], prm[kernels.SERVO] = dem.skin * r_mean, dem.servo_step * r_mean
-        prm[kernels.SMOOTH] = dem.contact_smoothing
-        prm[kernels.SMOOTH_D] = dem.overlap_smoothing
-        prm[kernels.TURN] = 1.0 if dem.rotation == "free" else 0.0
-        prm[kernels.PAIR_LIMIT] = pair_limit(grains, prm[kernels.SKIN])
-        self.prm = prm
+        skin = float(dem.skin * r_mean)
+        self.params = kernels.Params(
+            dt=float(dt),
+            young_grain_grain=float(ygg),
+            shear_grain_grain=float(ggg),
+            young_grain_wall=float(ygw),
+            shear_grain_wall=float(ggw),
+            friction_grain_grain=float(dem.friction_grain_grain),
+            friction_grain_wall=float(dem.friction_grain_wall),
+            damping=float(damping_coefficient(dem.restitution)),
+            gravity_x=float(dem.gravity[0]),
+            gravity_y=float(dem.gravity[1]),
+            skin=skin,
+            servo_step=float(dem.servo_step * r_mean),
+            contact_smoothing=float(dem.contact_smoothing),
+            overlap_smoothing=float(dem.overlap_smoothing),
+            rotate=dem.rotation == "free",
+            pair_limit=pair_limit(grains, skin),
+        )
         self.shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(self.shape, -1, axis=1) - self.shape
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
@@ -233,7 +240,7 @@ class _Work:
         self.pos = np.array(grains.position, dtype=float)
         self.ang = np.array(grains.angle, dtype=float)
         self.vel = np.array(grains.velocity, dtype=float)
-        self.spin = np.array(grains.spin, dtype=float) * prm[kernels.TURN]
+        self.spin = np.array(grains.spin, dtype=float) * (1.0 if self.params.rotate else 0.0)
         self.pos_built = self.pos.copy()
         self.wnorm = np.ascontiguousarray(walls.normal, dtype=float)
         self.woff = np.array(walls.offset, dtype=float)
@@ -277,7 +284,7 @@ class _Work:
         tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)),
                    np.zeros(n))  # fmt: skip
         out = kernels.advance(
-            n, self.prm,
+            n, self.params,
             self.shape, self.enorm, self.corner, self.facet, self.sharp, self.tag, self.radius,
             self.rbound, self.mass, self.inertia,
             self.pos, self.ang, self.vel, self.spin, self.pos_built,
@@ -296,14 +303,14 @@ class _Work:
             raise DEMError(
                 f"grain {int(self.grains.ident[grain])} has {pairs} neighbours at step "
                 f"{self.steps + step + 1} of the stage, more than the "
-                f"{int(self.prm[kernels.PAIR_LIMIT])} a packing of these sizes allows: the "
-                f"time step or the load is too large (dt = {self.prm[kernels.DT]:.3e} s)"
+                f"{self.params.pair_limit} a packing of these sizes allows: the "
+                f"time step or the load is too large (dt = {self.params.dt:.3e} s)"
             )
         if status == kernels.NOT_FINITE:
             ident = int(self.grains.ident[grain])
             raise DEMError(
                 f"grain {ident} (index {grain}) stopped being finite at step "
-                f"{self.steps + step + 1} of the stage (dt = {self.prm[kernels.DT]:.3e} s): "
+                f"{self.steps + step + 1} of the stage (dt = {self.params.dt:.3e} s): "
                 "the load is too large for the contact law or the time step for the contacts"
             )
         self.steps += n

@@ -61,16 +61,34 @@ margin of 1.6 to the limit ω·dt = 2 and the sample relaxes to 7e-6. L is the l
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit, prange
 
 from pfdem.state import DISK
 
-# slots of the parameter vector ``prm``
-(DT, Y_GG, G_GG, Y_GW, G_GW, MU_GG, MU_GW, DAMP, GX, GY, SKIN, SERVO, SMOOTH, SMOOTH_D,
- TURN, PAIR_LIMIT) = range(16)  # TURN: 1 if grains rotate, 0 if rotation is blocked;
-N_PRM = 16  # PAIR_LIMIT: most Verlet neighbours of one grain (pfdem.dem.engine.pair_limit)
+
+class Params(NamedTuple):
+    """Constants of one stage, SI (:class:`pfdem.dem.engine._Work` fills them)."""
+
+    dt: float  # s, time step
+    young_grain_grain: float  # Pa, Y* of two grains
+    shear_grain_grain: float  # Pa, G* of two grains
+    young_grain_wall: float  # Pa, Y* of a grain and a rigid wall
+    shear_grain_wall: float  # Pa, G* of a grain and a rigid wall
+    friction_grain_grain: float  # 1, μ of two grains
+    friction_grain_wall: float  # 1, μ of a grain and a wall
+    damping: float  # 1, c of the normal and tangential damping (pfdem.dem.laws)
+    gravity_x: float  # m/s²
+    gravity_y: float  # m/s²
+    skin: float  # m, Verlet skin between bounding circles
+    servo_step: float  # m, largest move of a force-controlled wall in one step
+    contact_smoothing: float  # 1, τ ≥ contact_smoothing·R* (module docstring)
+    overlap_smoothing: float  # 1, τ ≥ overlap_smoothing·f·δ (module docstring)
+    rotate: bool  # grains rotate; False: rotation blocked (ω ≡ 0, torques ignored)
+    pair_limit: int  # most Verlet neighbours of one grain (pfdem.dem.engine.pair_limit)
+
 
 # cells of the Verlet grid per grain, at most: a sample fills about one cell per grain (cells
 # are 2·the largest bounding radius + skin wide), a loose one a few; only grains flung far
@@ -645,7 +663,7 @@ def _servo(deltas, ks, count, target, limit):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _pair(
-    p, prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, work,
+    p, params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, work,
     pos, vel, spin, cos_a, sin_a,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
 ):  # fmt: skip
@@ -653,7 +671,7 @@ def _pair(
     what it adds to the grains to ``out[p]``: force on j (x, y), torque on j and on i (before
     the rocking damping), the rocking torque, elastic energy, |contact force| (N, N·m, J).
     Touches nothing of other pairs or of the grains, so pairs can run in parallel."""
-    dt = prm[DT]
+    dt = params.dt
     i, j = pi[p], pj[p]
     dx, dy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
     dist2 = dx * dx + dy * dy
@@ -683,7 +701,8 @@ def _pair(
                 shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i],
                 sin_a[i], pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p],
                 pkb[p], pwin[p], pgap[p],
-                max(prm[SMOOTH] * rstar, prm[SMOOTH_D] * max(facet[i], facet[j]) * pdel[p]),
+                max(params.contact_smoothing * rstar,
+                    params.overlap_smoothing * max(facet[i], facet[j]) * pdel[p]),
                 sharp[i] or sharp[j],
             )
         )  # fmt: skip
@@ -698,14 +717,15 @@ def _pair(
     vy = vel[j, 1] + spin[j] * rjx - vel[i, 1] - spin[i] * rix
     mstar = mass[i] * mass[j] / (mass[i] + mass[j])
     fn, ft, fs_t, en = contact_law(
-        delta, rstar, mstar, prm[Y_GG], prm[G_GG], prm[MU_GG], prm[DAMP],
+        delta, rstar, mstar, params.young_grain_grain, params.shear_grain_grain,
+        params.friction_grain_grain, params.damping,
         vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
     )  # fmt: skip
     fn *= scale
     fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
     rock = 0.0
     if spread > 0.0:  # the rocking of the points the force is shared by
-        rock = _rocking(delta, rstar, mstar, prm[Y_GG], prm[DAMP], spread)
+        rock = _rocking(delta, rstar, mstar, params.young_grain_grain, params.damping, spread)
         rock *= spin[j] - spin[i]
     out[p, 0], out[p, 1] = fx, fy
     out[p, 2], out[p, 3] = rjx * fy - rjy * fx, rix * fy - riy * fx
@@ -716,12 +736,12 @@ def _pair(
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _walls_of(
-    a, prm, shape, corner, facet, tag, radius, rbound, mass, work, pos, vel, spin, cos_a,
+    a, params, shape, corner, facet, tag, radius, rbound, mass, work, pos, vel, spin, cos_a,
     sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
 ):  # fmt: skip
     """Contacts of grain a with every wall: updates their state and the grain's force and
     torque, and writes elastic energy and |contact force| (J, N) to ``wout[a, w]``."""
-    dt = prm[DT]
+    dt = params.dt
     for w in range(woff.shape[0]):
         ux, uy = wnorm[w, 0], wnorm[w, 1]
         gap = pos[a, 0] * ux + pos[a, 1] * uy - woff[w]
@@ -740,7 +760,8 @@ def _walls_of(
             wka[a, w] = k
             bx, by = shape[a, k, 0], shape[a, k, 1]
             h = bx * dx + by * dy
-            tau = max(prm[SMOOTH] * radius[a], prm[SMOOTH_D] * facet[a] * wdel[a, w])
+            tau = max(params.contact_smoothing * radius[a],
+                      params.overlap_smoothing * facet[a] * wdel[a, w])  # fmt: skip
             if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
                 h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
             delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
@@ -756,7 +777,8 @@ def _walls_of(
         vx, vy = -(vel[a, 0] - spin[a] * ry), -(vel[a, 1] + spin[a] * rx)
         fs_t = wft[a, w] if wact[a, w] else 0.0
         fn, ft, fs_t, en = contact_law(
-            delta, radius[a], mass[a], prm[Y_GW], prm[G_GW], prm[MU_GW], prm[DAMP],
+            delta, radius[a], mass[a], params.young_grain_wall, params.shear_grain_wall,
+            params.friction_grain_wall, params.damping,
             vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
         )  # fmt: skip
         wout[a, w, 0], wout[a, w, 1] = en, math.sqrt(fn * fn + ft * ft)
@@ -765,7 +787,9 @@ def _walls_of(
         force[a, 1] -= fy
         torque[a] -= rx * fy - ry * fx
         if spread > 0.0:
-            rock = _rocking(delta, radius[a], mass[a], prm[Y_GW], prm[DAMP], spread)
+            rock = _rocking(
+                delta, radius[a], mass[a], params.young_grain_wall, params.damping, spread
+            )
             torque[a] -= rock * spin[a]
         wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 1, fs_t, delta, fn
         wpt[a, w, 0], wpt[a, w, 1] = px, py
@@ -780,7 +804,7 @@ _parallel = njit(cache=True, error_model="numpy", parallel=True)
 
 @_parallel
 def _pairs(
-    prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
+    params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
     pos, vel, spin, cos_a, sin_a,
     pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
 ):  # fmt: skip
@@ -788,21 +812,21 @@ def _pairs(
     npair = pi.shape[0]
     for c in prange(CHUNKS):
         for p in range(c * npair // CHUNKS, (c + 1) * npair // CHUNKS):
-            _pair(p, prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass,
+            _pair(p, params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass,
                   works[c], pos, vel, spin, cos_a, sin_a,
                   pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
 
 
 @_parallel
 def _walls(
-    prm, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin, cos_a, sin_a,
+    params, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin, cos_a, sin_a,
     wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
 ):  # fmt: skip
     """:func:`_walls_of` for every grain, in parallel over chunks of grains."""
     g = pos.shape[0]
     for c in prange(CHUNKS):
         for a in range(c * g // CHUNKS, (c + 1) * g // CHUNKS):
-            _walls_of(a, prm, shape, corner, facet, tag, radius, rbound, mass, works[c],
+            _walls_of(a, params, shape, corner, facet, tag, radius, rbound, mass, works[c],
                       pos, vel, spin, cos_a, sin_a, wnorm, woff, force, torque,
                       wft, wka, wact, wdel, wfn, wpt, wout)  # fmt: skip
 
@@ -831,7 +855,7 @@ def _integrate(dt, half_skin2, turn, mass, inertia, force, torque, pos, ang, vel
 
 @_compiled
 def advance(
-    n_steps, prm,
+    n_steps, params,
     shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, inertia,
     pos, ang, vel, spin, pos_built,
     wnorm, woff, wctrl, wtarget,
@@ -860,10 +884,10 @@ def advance(
     pgap, pfn, ppt);
     status NOT_FINITE names the first step and grain whose state stopped being finite,
     TOO_MANY_PAIRS the step and the grain whose Verlet neighbours (``pairs`` of them) exceed
-    ``prm[PAIR_LIMIT]`` (the pair arrays then come back empty).
+    ``params.pair_limit`` (the pair arrays then come back empty).
     """
     g, nw = pos.shape[0], woff.shape[0]
-    dt = prm[DT]
+    dt = params.dt
     force = np.zeros((g, 2))
     torque = np.zeros(g)
     cos_a, sin_a = np.ones(g), np.zeros(g)
@@ -876,11 +900,11 @@ def advance(
     s_cnt = np.zeros(nw, np.int64)
     wf = np.zeros(nw)
     builds = 0
-    half_skin2 = 0.25 * prm[SKIN] * prm[SKIN]
+    half_skin2 = 0.25 * params.skin * params.skin
     for step in range(n_steps):
         if rebuild:
             pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, worst, most = build_pairs(
-                pos, rbound, prm[SKIN], int(prm[PAIR_LIMIT]),
+                pos, rbound, params.skin, params.pair_limit,
                 pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
             )  # fmt: skip
             npair = pi.shape[0]
@@ -896,11 +920,11 @@ def advance(
         for a in range(g):
             if rotate:
                 cos_a[a], sin_a[a] = math.cos(ang[a]), math.sin(ang[a])
-            force[a, 0], force[a, 1] = mass[a] * prm[GX], mass[a] * prm[GY]
+            force[a, 0], force[a, 1] = mass[a] * params.gravity_x, mass[a] * params.gravity_y
             torque[a] = 0.0
         # ---------------------------------------------------------------- grain–grain
         npair = pi.shape[0]
-        _pairs(prm, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
+        _pairs(params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
                pos, vel, spin, cos_a, sin_a,
                pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
         elastic, contact_force, contact_count = 0.0, 0.0, 0
@@ -920,7 +944,7 @@ def advance(
             contact_force += out[p, 6]
             contact_count += 1
         # ---------------------------------------------------------------- grain–wall
-        _walls(prm, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin,
+        _walls(params, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin,
                cos_a, sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt,
                wout)  # fmt: skip
         for w in range(nw):
@@ -936,15 +960,15 @@ def advance(
                 wf[w] += wfn[a, w]
                 if wctrl[w]:
                     s_del[w, s_cnt[w]] = wdel[a, w]
-                    s_k[w, s_cnt[w]] = 4.0 / 3.0 * prm[Y_GW] * math.sqrt(radius[a])
+                    s_k[w, s_cnt[w]] = 4.0 / 3.0 * params.young_grain_wall * math.sqrt(radius[a])
                     s_cnt[w] += 1
         # ---------------------------------------------------------------- servo, integration
         for w in range(nw):
             tr_wf[step, w] = wf[w]
             if wctrl[w]:
-                woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], prm[SERVO])
+                woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], params.servo_step)
             tr_wo[step, w] = woff[w]
-        _integrate(dt, half_skin2, prm[TURN] > 0.0, mass, inertia, force, torque, pos, ang,
+        _integrate(dt, half_skin2, params.rotate, mass, inertia, force, torque, pos, ang,
                    vel, spin, pos_built, grain)  # fmt: skip
         kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
