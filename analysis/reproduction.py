@@ -214,6 +214,36 @@ def square_contacts_by_preparation(gathered: xr.Dataset) -> str:
             + "; ".join(parts) + ")")
 
 
+def strain_by_preparation(gathered: xr.Dataset, acid_runs: xr.Dataset, fraction: float) -> str:
+    """Why the squares' strain differs from the disks' at ``fraction``: whether it does after
+    both preparations (the preparation campaign), and how far apart the means of a few runs
+    per shape fall by the sample-to-sample spread alone (the acid campaign)."""
+    parts = []
+    for prep in ("frictionless", "frictional"):
+        values = {}
+        for shape in ("disk", "square"):
+            m = [r for r in range(gathered.sizes["run"])
+                 if same(gathered["shape"].values[r], shape)
+                 and float(gathered["fraction"].values[r]) == fraction
+                 and same(gathered["preparation"].values[r], prep)
+                 and same(gathered["dissolve"].values[r], True)]  # fmt: skip
+            values[shape] = _at(gathered.isel(run=m), "vertical_strain", [0.6])[:, 0]
+        if not (len(values["disk"]) and len(values["square"])):
+            return ""
+        parts.append(f"{prep}: {_difference(values['disk'], values['square'])[1]} "
+                     f"(n = {len(values['disk'])}, {len(values['square'])})")  # fmt: skip
+    strain = _at(acid_runs, "vertical_strain", [0.6])[:, 0]
+    by = dict(groups(acid_runs, ["shape", "fraction"]))
+    variances = [np.nanvar(strain[by[(shape, fraction)]], ddof=1) for shape in ("disk", "square")]
+    sd = float(np.sqrt(np.mean(variances)))
+    return ("a shape effect, not the preparation's: squares compact less than disks after "
+            "both preparations (squares − disks, preparation campaign, " + "; ".join(parts)
+            + f"); the strain varies by {sd:.2g} (standard deviation) between samples of one "
+            f"shape, so a mean over a few runs per shape (the paper's figure does not say how "
+            f"many) differs by about {np.sqrt(2) * sd:.2g}/√runs by chance alone, which "
+            f"'seems to depend solely on the percentage' may not have resolved")
+
+
 def multigrain(gathered: xr.Dataset, andrade: dict | None) -> list[Row]:
     """Paper §4, 30 grains: sphericity over time, mass, creep."""
     where = "§4 multigrain pressure solution"
@@ -360,6 +390,12 @@ def report(results: Path) -> list[Row]:
         cause = square_contacts_by_preparation(prepared)
         rows = [replace(r, cause=cause) if "squares, 15 %" in r.claim and r.verdict == "differs"
                 and cause else r for r in rows]  # fmt: skip
+        if acid_path.exists():
+            runs = _dissolution_runs(xr.load_dataset(acid_path))
+            for k, row in enumerate(rows):
+                if row.claim.startswith("the strain depends") and row.verdict == "differs":
+                    fraction = 0.05 if "(5 %)" in row.claim else 0.15
+                    rows[k] = replace(row, cause=strain_by_preparation(prepared, runs, fraction))
     mg = results / "pressure_solution_multigrain"
     if (mg / "gathered.nc").exists():
         fit = mg / "andrade.json"

@@ -108,3 +108,18 @@ def test_an_ordering_is_judged_on_the_interval_of_the_difference():
     assert reproduction._order_verdict(difference) == "reproduced"
     assert reproduction._order_verdict(difference_interval(b, a)) == "differs"
     assert reproduction._order_verdict(difference_interval(a, a + 0.1)) == "not separated"
+
+
+def test_a_strain_difference_by_shape_is_traced_through_both_preparations():
+    """Squares compacting 20 % less than disks in the acid runs and after both preparations:
+    the row differs and its cause gives the difference after each preparation."""
+    acid = _acid()
+    squares = (acid["shape"] == "square").values[:, None]
+    acid["vertical_strain"] = acid["vertical_strain"] * np.where(squares, 0.8, 1.0)
+    prepared = xr.concat([acid.assign_coords(preparation=("run", [p] * acid.sizes["run"]),
+                                             dissolve=("run", [True] * acid.sizes["run"]))
+                          for p in ("frictionless", "frictional")], dim="run")  # fmt: skip
+    row = next(r for r in reproduction.acid(acid) if r.claim.endswith("only (15 %)"))
+    assert row.verdict == "differs"
+    cause = reproduction.strain_by_preparation(prepared, acid, 0.15)
+    assert "frictionless: -0.018" in cause and "frictional: -0.018" in cause
