@@ -380,8 +380,9 @@ def report(results: Path) -> list[Row]:
     rows: list[Row] = []
     prep = results / "preparation" / "gathered.nc"
     acid_path = results / "acid" / "gathered.nc"
-    if acid_path.exists():
-        rows += acid(xr.load_dataset(acid_path))
+    acid_runs = xr.load_dataset(acid_path) if acid_path.exists() else None
+    if acid_runs is not None:
+        rows += acid(acid_runs)
     else:
         rows.append(Row("§3 acid oedometer", "k0, strain, contacts by kind", "", "", "not run", ""))
     if prep.exists():
@@ -390,8 +391,8 @@ def report(results: Path) -> list[Row]:
         cause = square_contacts_by_preparation(prepared)
         rows = [replace(r, cause=cause) if "squares, 15 %" in r.claim and r.verdict == "differs"
                 and cause else r for r in rows]  # fmt: skip
-        if acid_path.exists():
-            runs = _dissolution_runs(xr.load_dataset(acid_path))
+        if acid_runs is not None:
+            runs = _dissolution_runs(acid_runs)
             for k, row in enumerate(rows):
                 if row.claim.startswith("the strain depends") and row.verdict == "differs":
                     fraction = 0.05 if "(5 %)" in row.claim else 0.15
