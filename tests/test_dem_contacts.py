@@ -22,8 +22,10 @@ def _raw_pair(shapes, pos, ang, trial, tau, warm=(-1, -1), kept=(-1, 0.0)):
     c, s = np.cos(ang), np.sin(ang)
     wide = bool((polygon.turning(shape) > kernels.SHARP_TURN).any())
     return kernels.polygon_pair(
-        shape, enorm, _corners(shape), np.empty((14 + shape.shape[1], 8)), 0, 1, pos[0, 0], pos[0, 1], c[0], s[0], pos[1, 0], pos[1, 1], c[1], s[1],
-        trial[0], trial[1], warm[0], warm[1], kept[0], kept[1], tau, wide,
+        shape, enorm, _corners(shape), np.empty((14 + shape.shape[1], 8)), 0, 1,
+        pos[0, 0], pos[0, 1], c[0], s[0],
+        pos[1, 0], pos[1, 1], c[1], s[1], trial[0], trial[1], warm[0], warm[1], kept[0], kept[1],
+        tau, wide,
     )  # fmt: skip
 
 
@@ -249,6 +251,26 @@ def test_square_face_contact_normal_is_face_normal():
     assert d == pytest.approx(0.02, rel=1e-12)
     np.testing.assert_allclose(n, [1.0, 0.0], atol=1e-12)
     assert p[0] == pytest.approx(0.49, rel=1e-12)
+
+
+def test_hertz_law_forms_agree_and_follow_from_the_energy():
+    """The Hertz law from k = 4/3·Y*·√R* and at a contact from a = √(R*δ) agree to
+    round-off; S_n = dF_n/dδ and F_n = dU/dδ (central differences); no energy apart."""
+    ystar, rstar = 3.8e10, 1.75e-4
+    k = kernels.hertz_constant(ystar, rstar)
+    assert k == pytest.approx(4 / 3 * ystar * math.sqrt(rstar), rel=1e-15)
+    for delta in (1e-8, 1e-6, 3e-5):
+        a, force, stiffness, energy = kernels.hertz_contact(ystar, rstar, delta)
+        assert a == pytest.approx(math.sqrt(rstar * delta), rel=1e-15)
+        assert force == pytest.approx(kernels.hertz_force(k, delta), rel=1e-14)
+        assert stiffness == pytest.approx(kernels.hertz_stiffness(k, delta), rel=1e-14)
+        assert energy == pytest.approx(float(kernels.hertz_energy(k, delta)), rel=1e-14)
+        up, down = 1.0001 * delta, 0.9999 * delta
+        slope = (kernels.hertz_force(k, up) - kernels.hertz_force(k, down)) / (up - down)
+        assert stiffness == pytest.approx(slope, rel=1e-7)
+        work = kernels.hertz_energy(k, up) - kernels.hertz_energy(k, down)
+        assert force == pytest.approx(float(work) / (up - down), rel=1e-7)
+    np.testing.assert_array_equal(kernels.hertz_energy(k, np.array([-1e-6, 0.0])), 0.0)
 
 
 def test_hertz_normal_force_and_damping_closed_form():

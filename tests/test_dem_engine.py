@@ -330,14 +330,14 @@ def test_verlet_grid_stays_bounded_with_a_grain_flung_far_away(far):
     g = _ring(40, 2.02)
     pos = np.array(g.position)
     rb = np.full(40, R)
-    e = np.zeros(0, np.int64)
-    empty = (e, e, np.zeros(0), np.zeros((0, 2)), e, e, e, np.zeros(0), e, np.zeros(0))
-    near = kernels.build_pairs(pos[1:], rb[1:], 0.1 * R, 39, *empty)
+    e, f = np.zeros(0, np.int64), np.zeros(0)
+    empty = kernels.PairState(e, e, f, np.zeros((0, 2)), e, e, e, f, e, f, f, np.zeros((0, 2)))
+    near, _, _ = kernels.build_pairs(pos[1:], rb[1:], 0.1 * R, 39, empty)
     pos[0] = [far, -far]
-    built = kernels.build_pairs(pos, rb, 0.1 * R, 39, *empty)
-    assert built[10] == -1 and built[0].shape[0] == near[0].shape[0] == 38
-    np.testing.assert_array_equal(built[0], near[0] + 1)
-    np.testing.assert_array_equal(built[1], near[1] + 1)
+    built, worst, _ = kernels.build_pairs(pos, rb, 0.1 * R, 39, empty)
+    assert worst == -1 and built.first.shape[0] == near.first.shape[0] == 38
+    np.testing.assert_array_equal(built.first, near.first + 1)
+    np.testing.assert_array_equal(built.second, near.second + 1)
 
 
 def test_a_concave_outline_is_refused_naming_the_grain():

@@ -1,8 +1,9 @@
 """Contact energy → phase-field source: the mechanical term E_mec of pressure solution.
 
 For a grain–grain contact with Hertz stiffness k and overlap δ the elastic energy is
-U = ∫ k δ^{3/2} dδ = (2/5)·k·δ^{5/2}. The paper spreads it over the contact zone Ω (where both
-order parameters are non-zero) in proportion to min(η_i, η_j):
+U = ∫ k δ^{3/2} dδ = (2/5)·k·δ^{5/2}, the DEM's own law (:func:`pfdem.dem.kernels.hertz_energy`).
+The paper spreads it over the contact zone Ω (where both order parameters are non-zero) in
+proportion to min(η_i, η_j):
 
     e_mec = U / ∫_Ω min(η_i, η_j) dA,        E_mec = α · min(η_i, η_j) · e_mec,
 
@@ -27,10 +28,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from pfdem.dem.kernels import hertz_energy
 
-def elastic_energy(stiffness: np.ndarray | float, overlap: np.ndarray | float) -> np.ndarray:
-    """U = (2/5)·k·δ^{5/2} of contacts with stiffness ``k`` (N/m^{3/2}) and overlap ``δ`` (m)."""
-    return 0.4 * np.asarray(stiffness) * np.maximum(np.asarray(overlap, dtype=float), 0.0) ** 2.5
+# U = (2/5)·k·δ^{5/2} (J) of contacts with stiffness k (N/m^{3/2}) and overlap δ (m): the
+# energy of the DEM's own contact law
+elastic_energy = hertz_energy
 
 
 def zone_weight(eta_i: np.ndarray, eta_j: np.ndarray) -> np.ndarray:

@@ -34,6 +34,7 @@ import numpy as np
 from pfdem import phasefield as pf
 from pfdem.config import MaterialParams
 from pfdem.coupling import energy, solute
+from pfdem.dem.kernels import hertz_constant
 from pfdem.dem.laws import effective_moduli
 
 
@@ -42,8 +43,7 @@ def hertz_stiffness(
 ) -> np.ndarray:
     """Hertz constant k = 4/3·Y*·√R* (N/m^{3/2}) of grain–grain contacts of radii r_i, r_j (m)."""
     r_i, r_j = np.asarray(r_i, dtype=float), np.asarray(r_j, dtype=float)
-    y_star = effective_moduli(material)[0]
-    return 4.0 / 3.0 * y_star * np.sqrt(r_i * r_j / (r_i + r_j))
+    return hertz_constant(effective_moduli(material)[0], r_i * r_j / (r_i + r_j))
 
 
 def calibration_overlap(material: MaterialParams, radius: float, force: float) -> float:

@@ -196,7 +196,8 @@ def _longest_face(shape: np.ndarray) -> np.ndarray:
 
 
 class _Work:
-    """Mutable work arrays of one stage (the only mutable object of the DEM)."""
+    """The records of one stage that the kernels advance in place (the only mutable object of
+    the DEM)."""
 
     def __init__(self, grains, walls, contacts, material, dem, dt):
         g, w = grains.count, walls.offset.shape[0]
@@ -222,51 +223,74 @@ class _Work:
             rotate=dem.rotation == "free",
             pair_limit=pair_limit(grains, skin),
         )
-        self.shape = np.ascontiguousarray(grains.shape, dtype=float)
-        edge = np.roll(self.shape, -1, axis=1) - self.shape
+        shape = np.ascontiguousarray(grains.shape, dtype=float)
+        edge = np.roll(shape, -1, axis=1) - shape
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
-        self.enorm = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
-        self.corner = _corners(self.shape)
-        longest2 = _longest_face(self.shape) ** 2
-        self.facet = longest2 * grains.mass / (6.0 * grains.inertia)  # (L/ρ)²/6, kernels
-        sharp = polygon.turning(self.shape).max(axis=-1) > kernels.SHARP_TURN
-        self.sharp = sharp.astype(np.int64)
-        self.tag = np.ascontiguousarray(grains.tag, dtype=np.int64)
-        self.radius = np.ascontiguousarray(grains.radius, dtype=float)
-        outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
-        self.rbound = np.where(grains.tag == DISK, grains.radius, outline).astype(float)
-        self.mass = np.ascontiguousarray(grains.mass, dtype=float)
-        self.inertia = np.ascontiguousarray(grains.inertia, dtype=float)
-        self.pos = np.array(grains.position, dtype=float)
-        self.ang = np.array(grains.angle, dtype=float)
-        self.vel = np.array(grains.velocity, dtype=float)
-        self.spin = np.array(grains.spin, dtype=float) * (1.0 if self.params.rotate else 0.0)
-        self.pos_built = self.pos.copy()
-        self.wnorm = np.ascontiguousarray(walls.normal, dtype=float)
-        self.woff = np.array(walls.offset, dtype=float)
-        self.wctrl = np.ascontiguousarray(walls.force_controlled, dtype=np.bool_)
-        self.wtarget = np.ascontiguousarray(walls.target_force, dtype=float)
+        longest2 = _longest_face(shape) ** 2
+        sharp = polygon.turning(shape).max(axis=-1) > kernels.SHARP_TURN
+        self.outline = kernels.Outline(
+            shape=shape,
+            edge_normal=normal / np.linalg.norm(normal, axis=-1, keepdims=True),
+            corner=_corners(shape),
+            facet=longest2 * grains.mass / (6.0 * grains.inertia),  # (L/ρ)²/6, kernels
+            sharp=sharp.astype(np.int64),
+            tag=np.ascontiguousarray(grains.tag, dtype=np.int64),
+        )
+        farthest = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
+        self.body = kernels.Body(
+            radius=np.ascontiguousarray(grains.radius, dtype=float),
+            bounding_radius=np.where(grains.tag == DISK, grains.radius, farthest).astype(float),
+            mass=np.ascontiguousarray(grains.mass, dtype=float),
+            inertia=np.ascontiguousarray(grains.inertia, dtype=float),
+        )
+        position = np.array(grains.position, dtype=float)
+        self.motion = kernels.Motion(
+            position=position,
+            angle=np.array(grains.angle, dtype=float),
+            velocity=np.array(grains.velocity, dtype=float),
+            spin=np.array(grains.spin, dtype=float) * (1.0 if self.params.rotate else 0.0),
+            position_at_build=position.copy(),
+        )
+        self.boundary = kernels.Boundary(
+            normal=np.ascontiguousarray(walls.normal, dtype=float),
+            offset=np.array(walls.offset, dtype=float),
+            controlled=np.ascontiguousarray(walls.force_controlled, dtype=np.bool_),
+            target=np.ascontiguousarray(walls.target_force, dtype=float),
+        )
         pair = contacts.j >= 0
         order = np.lexsort((contacts.j[pair], contacts.i[pair]))
-        self.pi = contacts.i[pair][order].astype(np.int64)
-        self.pj = contacts.j[pair][order].astype(np.int64)
-        if np.any(self.pi >= self.pj):
+        first = contacts.i[pair][order].astype(np.int64)
+        second = contacts.j[pair][order].astype(np.int64)
+        if np.any(first >= second):
             raise DEMError("grain–grain contacts must have i < j")
-        self.pft = contacts.tangential[pair][order].astype(float)
-        self.pn = contacts.normal[pair][order].astype(float)
-        n = self.pi.shape[0]
-        self.pka, self.pkb = -np.ones(n, np.int64), -np.ones(n, np.int64)
-        self.pact = np.ones(n, np.int64)
-        self.pdel = contacts.overlap[pair][order].astype(float)
-        self.pwin, self.pgap = -np.ones(n, np.int64), np.zeros(n)
-        self.pfn, self.ppt = np.zeros(n), np.zeros((n, 2))
-        self.wft, self.wka = np.zeros((g, w)), -np.ones((g, w), np.int64)
-        self.wact = np.zeros((g, w), np.int64)
+        n = first.shape[0]
+        self.pairs = kernels.PairState(
+            first=first,
+            second=second,
+            spring=contacts.tangential[pair][order].astype(float),
+            normal=contacts.normal[pair][order].astype(float),
+            support_first=-np.ones(n, np.int64),
+            support_second=-np.ones(n, np.int64),
+            active=np.ones(n, np.int64),
+            overlap=contacts.overlap[pair][order].astype(float),
+            kept_plane=-np.ones(n, np.int64),
+            kept_gap=np.zeros(n),
+            normal_force=np.zeros(n),
+            point=np.zeros((n, 2)),
+        )
         wall = ~pair
         gi, wi = contacts.i[wall], -1 - contacts.j[wall]
-        self.wft[gi, wi], self.wact[gi, wi] = contacts.tangential[wall], 1
-        self.wdel, self.wfn, self.wpt = np.zeros((g, w)), np.zeros((g, w)), np.zeros((g, w, 2))
-        self.wdel[gi, wi] = contacts.overlap[wall]
+        self.wall_contacts = kernels.WallState(
+            spring=np.zeros((g, w)),
+            support=-np.ones((g, w), np.int64),
+            active=np.zeros((g, w), np.int64),
+            overlap=np.zeros((g, w)),
+            normal_force=np.zeros((g, w)),
+            point=np.zeros((g, w, 2)),
+        )
+        self.wall_contacts.spring[gi, wi] = contacts.tangential[wall]
+        self.wall_contacts.active[gi, wi] = 1
+        self.wall_contacts.overlap[gi, wi] = contacts.overlap[wall]
         self.wforce = np.array(walls.force, dtype=float)
         self.rebuilds = 0
         self.steps = 0
@@ -280,28 +304,18 @@ class _Work:
             numba.set_num_threads(threads)
 
     def _advance(self, n: int) -> Trace:
-        w = self.woff.shape[0]
-        tr = Trace(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)),
-                   np.zeros(n))  # fmt: skip
-        out = kernels.advance(
-            n, self.params,
-            self.shape, self.enorm, self.corner, self.facet, self.sharp, self.tag, self.radius,
-            self.rbound, self.mass, self.inertia,
-            self.pos, self.ang, self.vel, self.spin, self.pos_built,
-            self.wnorm, self.woff, self.wctrl, self.wtarget,
-            self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
-            self.pdel, self.pwin, self.pgap, self.pfn, self.ppt,
-            self.wft, self.wka, self.wact, self.wdel, self.wfn, self.wpt,
-            True, tr.kinetic, tr.rotational, tr.elastic, tr.wall_force, tr.wall_offset,
-            tr.unbalanced,
+        w = self.boundary.offset.shape[0]
+        series = kernels.Series(
+            np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)), np.zeros(n)
+        )
+        status, step, grain, neighbours, builds, self.pairs = kernels.advance(
+            n, self.params, self.outline, self.body, self.motion, self.boundary, self.pairs,
+            self.wall_contacts, True, series,
         )  # fmt: skip
-        status, step, grain, pairs, builds = out[:5]
-        (self.pi, self.pj, self.pft, self.pn, self.pka, self.pkb, self.pact,
-         self.pdel, self.pwin, self.pgap, self.pfn, self.ppt) = out[5:]  # fmt: skip
         self.rebuilds += builds
         if status == kernels.TOO_MANY_PAIRS:
             raise DEMError(
-                f"grain {int(self.grains.ident[grain])} has {pairs} neighbours at step "
+                f"grain {int(self.grains.ident[grain])} has {neighbours} neighbours at step "
                 f"{self.steps + step + 1} of the stage, more than the "
                 f"{self.params.pair_limit} a packing of these sizes allows: the "
                 f"time step or the load is too large (dt = {self.params.dt:.3e} s)"
@@ -314,30 +328,32 @@ class _Work:
                 "the load is too large for the contact law or the time step for the contacts"
             )
         self.steps += n
+        tr = Trace(*series)
         self.wforce = tr.wall_force[-1].copy()
         return tr
 
     def state(self) -> tuple[Grains, Walls, Contacts]:
+        motion, pairs, walls = self.motion, self.pairs, self.wall_contacts
         grains = replace(
             self.grains,
-            position=self.pos.copy(),
-            angle=self.ang.copy(),
-            velocity=self.vel.copy(),
-            spin=self.spin.copy(),
+            position=motion.position.copy(),
+            angle=motion.angle.copy(),
+            velocity=motion.velocity.copy(),
+            spin=motion.spin.copy(),
         )
-        walls = replace(self.walls, offset=self.woff.copy(), force=self.wforce.copy())
-        p = self.pact == 1
-        gi, wi = np.nonzero(self.wact == 1)
+        offset = self.boundary.offset.copy()
+        p = pairs.active == 1
+        gi, wi = np.nonzero(walls.active == 1)
         contacts = Contacts(
-            i=np.concatenate([self.pi[p], gi]).astype(int),
-            j=np.concatenate([self.pj[p], -1 - wi]).astype(int),
-            normal=np.concatenate([self.pn[p], -self.wnorm[wi]]),
-            point=np.concatenate([self.ppt[p], self.wpt[gi, wi]]),
-            overlap=np.concatenate([self.pdel[p], self.wdel[gi, wi]]),
-            tangential=np.concatenate([self.pft[p], self.wft[gi, wi]]),
-            fn=np.concatenate([self.pfn[p], self.wfn[gi, wi]]),
+            i=np.concatenate([pairs.first[p], gi]).astype(int),
+            j=np.concatenate([pairs.second[p], -1 - wi]).astype(int),
+            normal=np.concatenate([pairs.normal[p], -self.boundary.normal[wi]]),
+            point=np.concatenate([pairs.point[p], walls.point[gi, wi]]),
+            overlap=np.concatenate([pairs.overlap[p], walls.overlap[gi, wi]]),
+            tangential=np.concatenate([pairs.spring[p], walls.spring[gi, wi]]),
+            fn=np.concatenate([pairs.normal_force[p], walls.normal_force[gi, wi]]),
         )
-        return grains, walls, contacts
+        return grains, replace(self.walls, offset=offset, force=self.wforce.copy()), contacts
 
 
 # an outline turning back by more than this (rad) at a vertex is concave, not convex with
@@ -400,10 +416,7 @@ def overlaps(grains: Grains, walls: Walls) -> tuple[np.ndarray, np.ndarray, np.n
     DEMError (grains piled onto each other), found before the pairs are listed."""
     w = _Work(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 0.0)
     limit = pair_limit(grains, 0.0)
-    i, j, delta, worst, pairs = kernels.overlaps(
-        w.shape, w.enorm, w.corner, w.tag, w.radius, w.rbound, w.pos, w.ang, w.wnorm, w.woff,
-        limit,
-    )  # fmt: skip
+    i, j, delta, worst, pairs = kernels.overlaps(w.outline, w.body, w.motion, w.boundary, limit)
     if worst >= 0:
         raise DEMError(
             f"grain {int(grains.ident[worst])} overlaps {pairs} grains, more than the {limit} "
@@ -433,7 +446,7 @@ def crossing_time(grains: Grains, walls: Walls, material: MaterialParams) -> flo
     x0, x1, y0, y1 = box(walls)
     r, m = float(grains.radius.mean()), float(grains.mass.mean())
     force = walls.target_force[TOP] / (x1 - x0) * 2.0 * r
-    k = 4.0 / 3.0 * effective_moduli(material)[0] * math.sqrt(0.5 * r)
+    k = kernels.hertz_constant(effective_moduli(material)[0], 0.5 * r)
     stiffness = 1.5 * force / (force / k) ** (2.0 / 3.0)
     return max(x1 - x0, y1 - y0) / (2.0 * r * math.sqrt(stiffness / m))
 

@@ -1,8 +1,11 @@
 """Compiled DEM inner loop: detection, contact laws, walls, servo and integration in one call.
 
 :func:`advance` runs many steps without returning to Python; everything it needs is passed as
-flat arrays (see :mod:`pfdem.dem.engine`, which owns the packing). Work arrays are mutated in
-place; pair arrays are rebuilt (and returned) when a grain has moved more than half the skin.
+a few named tuples of arrays: the constants :class:`Params`, the grains' :class:`Outline`,
+:class:`Body` and :class:`Motion`, the walls' :class:`Boundary`, the contacts'
+:class:`PairState` and :class:`WallState`, and the :class:`Series` it writes
+(:mod:`pfdem.dem.engine` packs them once per stage). Their arrays are mutated in place; the
+PairState is rebuilt (and returned) when a grain has moved more than half the skin.
 
 =========  ==================================================================
 symbol     meaning
@@ -11,8 +14,9 @@ symbol     meaning
 n, t       contact normal from i towards j (towards the wall), t = n rotated +90°
 R*, m*     equivalent radius 1/R* = Σ1/R, equivalent mass 1/m* = Σ1/m
 Y*, G*     1/Y* = Σ(1−ν²)/Y, 1/G* = Σ(2−ν)/G (a rigid wall contributes nothing)
-k          Hertz constant 4/3·Y*·√R*, F_n = k·δ^{3/2}
-S_n        normal tangent stiffness dF_n/dδ = 2·Y*·√(R*δ)
+k          Hertz constant 4/3·Y*·√R*: F_n = k·δ^{3/2}, energy U = ⅖·k·δ^{5/2}
+a          contact radius √(R*·δ): F_n = 4/3·Y*·a·δ, S_n = 2·Y*·a, k_t0 = 8·G*·a
+S_n        normal tangent stiffness dF_n/dδ = 3/2·k·√δ = 2·Y*·√(R*δ)
 k_t0       Mindlin tangential stiffness 8·G*·√(R*δ)
 c          damping coefficient, F_d = −c·√(m*·S) ·v (calibrated to the restitution e)
 μ          Coulomb friction coefficient
@@ -90,6 +94,85 @@ class Params(NamedTuple):
     pair_limit: int  # most Verlet neighbours of one grain (pfdem.dem.engine.pair_limit)
 
 
+class Outline(NamedTuple):
+    """The grains' outlines in their body frames (G grains of V vertices)."""
+
+    shape: np.ndarray  # (G, V, 2) m, vertices ccw about the centroid
+    edge_normal: np.ndarray  # (G, V, 2) 1, unit outward normal of edge (k, k + 1)
+    corner: np.ndarray  # (G, V, 2) int, previous and next corner of each vertex (_crest)
+    facet: np.ndarray  # (G,) 1, f = (L/ρ)²/6 (module docstring)
+    sharp: np.ndarray  # (G,) int, 1 with a corner sharper than SHARP_TURN (polygon_pair)
+    tag: np.ndarray  # (G,) int, DISK or a polygon's shape tag
+
+
+class Body(NamedTuple):
+    """What the contact laws and the integrator need of each grain besides its outline."""
+
+    radius: np.ndarray  # (G,) m, Hertz radius
+    bounding_radius: np.ndarray  # (G,) m, of the outline about the centroid
+    mass: np.ndarray  # (G,) kg
+    inertia: np.ndarray  # (G,) kg m²
+
+
+class Motion(NamedTuple):
+    """The grains' motion, advanced in place."""
+
+    position: np.ndarray  # (G, 2) m, centroid
+    angle: np.ndarray  # (G,) rad
+    velocity: np.ndarray  # (G, 2) m/s
+    spin: np.ndarray  # (G,) rad/s
+    position_at_build: np.ndarray  # (G, 2) m, position at the last Verlet build
+
+
+class Boundary(NamedTuple):
+    """The walls x·n = offset (W of them); a force-controlled one is moved by the servo."""
+
+    normal: np.ndarray  # (W, 2) 1, inward unit normal (grains stay on its side)
+    offset: np.ndarray  # (W,) m
+    controlled: np.ndarray  # (W,) bool, force-controlled
+    target: np.ndarray  # (W,) N, target force of a force-controlled wall
+
+
+class PairState(NamedTuple):
+    """The Verlet pairs i < j (P of them, sorted by i·G + j) and their contacts, carried from
+    step to step (the history) or written by the last one."""
+
+    first: np.ndarray  # (P,) int, grain i
+    second: np.ndarray  # (P,) int, grain j
+    spring: np.ndarray  # (P,) N, tangential spring F_t (history)
+    normal: np.ndarray  # (P, 2) 1, contact normal n from i towards j (0: none yet)
+    support_first: np.ndarray  # (P,) int, support of i along n (−1: none yet)
+    support_second: np.ndarray  # (P,) int, support of j along −n (−1: none yet)
+    active: np.ndarray  # (P,) int, 1 in contact
+    overlap: np.ndarray  # (P,) m, δ (it sets τ at the next step)
+    kept_plane: np.ndarray  # (P,) int, the kept plane of polygon_pair (−1: none)
+    kept_gap: np.ndarray  # (P,) m, how far above it the planes that could take over are
+    normal_force: np.ndarray  # (P,) N, F_n
+    point: np.ndarray  # (P, 2) m, contact point
+
+
+class WallState(NamedTuple):
+    """The contact of every grain with every wall (G, W), as :class:`PairState`."""
+
+    spring: np.ndarray  # (G, W) N, tangential spring F_t (history)
+    support: np.ndarray  # (G, W) int, deepest vertex (−1: none yet)
+    active: np.ndarray  # (G, W) int, 1 in contact
+    overlap: np.ndarray  # (G, W) m, δ
+    normal_force: np.ndarray  # (G, W) N, F_n
+    point: np.ndarray  # (G, W, 2) m, contact point
+
+
+class Series(NamedTuple):
+    """Per-step series written by :func:`advance` (S steps, W walls)."""
+
+    kinetic: np.ndarray  # (S,) J, translational kinetic energy
+    rotational: np.ndarray  # (S,) J, rotational kinetic energy
+    elastic: np.ndarray  # (S,) J, elastic energy of the contacts
+    wall_force: np.ndarray  # (S, W) N, normal force on each wall
+    wall_offset: np.ndarray  # (S, W) m
+    unbalanced: np.ndarray  # (S,) 1, mean |net force| on a grain / mean |contact force|
+
+
 # cells of the Verlet grid per grain, at most: a sample fills about one cell per grain (cells
 # are 2·the largest bounding radius + skin wide), a loose one a few; only grains flung far
 # from the others ask for more, and then the last row and column take in everything beyond
@@ -106,6 +189,7 @@ OK, NOT_FINITE, TOO_MANY_PAIRS = 0, 1, 2
 # numpy's error model: a division by zero gives inf/NaN (caught by the finiteness check of
 # :func:`advance`) instead of a test before every division
 _compiled = njit(cache=True, error_model="numpy")
+_inlined = njit(cache=True, error_model="numpy", inline="always")
 
 
 @_compiled
@@ -270,10 +354,10 @@ def _plane_normal(enorm, i, j, of_j, e, cr, sr):
 
 
 # inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
-@njit(cache=True, error_model="numpy", inline="always")
+@_inlined
 def polygon_pair(
-    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb,
-    win, gap, tau, wide,
+    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, win, gap,
+    tau, wide,
 ):  # fmt: skip
     """Common-plane contact of polygons i and j from the trial normal n (i towards j).
 
@@ -281,8 +365,7 @@ def polygon_pair(
     point, the support indices on i and j, the length s ≤ 1 of the force direction (the
     force on j is s·F_n·n), the variance σ² (m²) across n of the blended points the force is
     shared by, and the kept plane (below). δ ≤ 0: no contact, n is a separating axis (next
-    step's trial). ``enorm`` (G, V, 2) holds
-    the body-frame unit outward normal of edge (k, k+1), ``corner`` see :func:`_crest`,
+    step's trial). ``shape``, ``enorm`` and ``corner`` are those of the :class:`Outline`;
     ``work`` (14 + V, 8) is scratch space; ``tau`` (m) is the smoothing length (0: plain minimum
     and maximum); ``wide``: three candidate edges per grain instead of two (needed against
     a sharp corner).
@@ -523,6 +606,47 @@ def polygon_pair(
             -1, 0.0)  # fmt: skip
 
 
+# ---------------------------------------------------------------------- the Hertz normal law
+# F_n = k·δ^{3/2}, k = 4/3·Y*·√R*, in two forms: from k (the servo, pfdem.coupling.energy)
+# and, at one contact, from Y* and the contact radius a = √(R*·δ), the one square root that
+# the force, its tangent stiffness and the Mindlin stiffness 8·G*·a of contact_law share
+
+
+@_inlined
+def hertz_constant(ystar, rstar):
+    """k = 4/3·Y*·√R* (N/m^{3/2}) of the moduli Y* (Pa) and radius R* (m) of a contact;
+    floats or numpy arrays (R* of shape (P,) gives k of shape (P,))."""
+    return 4.0 / 3.0 * ystar * np.sqrt(rstar)
+
+
+@_inlined
+def hertz_force(k, delta):
+    """F_n = k·δ^{3/2} (N) at the overlap δ ≥ 0 (m); its energy is :func:`hertz_energy`."""
+    return k * delta * math.sqrt(delta)
+
+
+@_inlined
+def hertz_stiffness(k, delta):
+    """Tangent stiffness S_n = dF_n/dδ = 3/2·k·√δ (N/m) at the overlap δ ≥ 0 (m)."""
+    return 1.5 * k * math.sqrt(delta)
+
+
+def hertz_energy(k, delta):
+    """U = ⅖·k·δ^{5/2} = ∫F_n dδ (J) of Hertz constants k and overlaps δ (m; 0 where δ ≤ 0),
+    numpy arrays or floats: the energy pfdem.coupling.energy turns into E_mec."""
+    return 0.4 * np.asarray(k) * np.maximum(np.asarray(delta, dtype=float), 0.0) ** 2.5
+
+
+@_inlined
+def hertz_contact(ystar, rstar, delta):
+    """(a, F_n, S_n, U) of one contact of moduli Y* (Pa) and radius R* (m) at the overlap
+    δ > 0 (m), from its contact radius a = √(R*·δ) (m): F_n = 4/3·Y*·a·δ (N),
+    S_n = 2·Y*·a (N/m), U = ⅖·F_n·δ (J)."""
+    a = math.sqrt(rstar * delta)
+    force = 4.0 / 3.0 * ystar * a * delta
+    return a, force, 2.0 * ystar * a, 0.4 * force * delta
+
+
 @_compiled
 def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     """Hertz–Mindlin force of one contact; returns (F_n, F_t, new spring F_t, energy).
@@ -533,13 +657,10 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     unloading), damping −c √(m* k_t) v_t, and the Coulomb cap |F_t| ≤ μ F_n,s which also
     resets the spring. v_n, v_t: velocity of j's contact point relative to i's along n, t.
     """
-    sq = math.sqrt(rstar * delta)
-    fns = 4.0 / 3.0 * ystar * sq * delta
-    sn = 2.0 * ystar * sq
+    sq, fns, sn, energy = hertz_contact(ystar, rstar, delta)
     fn = fns - damp * math.sqrt(mstar * sn) * vn
     if fn < 0.0:
         fn = 0.0
-    energy = 0.4 * fns * delta
     cap = mu * fns
     if cap <= 0.0:
         return fn, 0.0, 0.0, energy
@@ -563,25 +684,24 @@ def _rocking(delta, rstar, mstar, ystar, damp, spread):
     """Damping torque per unit relative spin (N·m·s) of a force shared by points of variance
     ``spread`` (m²) across n: the normal damping c √(m* S_n) of each point, summed, brakes
     their relative normal motion, which a single point would not see."""
-    return damp * math.sqrt(mstar * 2.0 * ystar * math.sqrt(rstar * delta)) * spread
+    # m*·S_n: S_n is linear in Y*, so it is the S_n of the modulus m*·Y*
+    return damp * math.sqrt(hertz_contact(mstar * ystar, rstar, delta)[2]) * spread
 
 
 @_compiled
-def build_pairs(
-    pos, rbound, skin, limit, old_i, old_j, old_ft, old_n, old_ka, old_kb, old_act, old_del,
-    old_win, old_gap,
-):  # fmt: skip
-    """Verlet list: pairs i < j whose bounding circles are closer than the skin.
+def build_pairs(pos, bound, skin, limit, old):
+    """Verlet list: a new :class:`PairState` of the pairs i < j whose bounding circles
+    (radii ``bound``, m) are closer than the skin (m); returns (pairs, worst, most).
 
     A cell list (cells ≥ the largest bounding diameter + skin, at most CELLS_PER_GRAIN per
     grain) finds the candidates; pairs are sorted by key and the history of pairs already
-    present in the old list is carried over (tangential spring, normal, supports, active flag,
-    overlap and kept plane). No grain may have more than ``limit`` pairs: the list then stops
-    growing (the grains are still counted) and comes back empty with the grain that has the
-    most pairs and their number, otherwise with (−1, 0).
+    present in the ``old`` list is carried over (tangential spring, normal, supports, active
+    flag, overlap and kept plane). No grain may have more than ``limit`` pairs: the list then
+    stops growing (the grains are still counted) and comes back empty with the grain that has
+    the most pairs and their number, otherwise with (−1, 0).
     """
     g = pos.shape[0]
-    reach = 2.0 * rbound.max() + skin
+    reach = 2.0 * bound.max() + skin
     x0, y0 = pos[:, 0].min(), pos[:, 1].min()
     cells = CELLS_PER_GRAIN * g
     nx = int(min((pos[:, 0].max() - x0) / reach, cells)) + 1
@@ -610,7 +730,7 @@ def build_pairs(
                     if b <= a:
                         continue
                     dx, dy = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1]
-                    r = rbound[a] + rbound[b] + skin
+                    r = bound[a] + bound[b] + skin
                     if dx * dx + dy * dy < r * r:
                         count[a] += 1
                         count[b] += 1
@@ -622,25 +742,34 @@ def build_pairs(
     if len(keys) and not full:
         key = np.sort(np.array(keys, dtype=np.int64))
     p = key.shape[0]
-    pi, pj = key // g, key % g
-    ft, nrm, dl = np.zeros(p), np.zeros((p, 2)), np.zeros(p)
-    ka, kb, act = -np.ones(p, np.int64), -np.ones(p, np.int64), np.zeros(p, np.int64)
-    win, gap = -np.ones(p, np.int64), np.zeros(p)
-    m = 0
-    for q in range(old_i.shape[0]):
-        k_old = old_i[q] * g + old_j[q]
-        while m < p and key[m] < k_old:
+    new = PairState(
+        key // g, key % g, np.zeros(p), np.zeros((p, 2)), -np.ones(p, np.int64),
+        -np.ones(p, np.int64), np.zeros(p, np.int64), np.zeros(p), -np.ones(p, np.int64),
+        np.zeros(p), np.zeros(p), np.zeros((p, 2)),
+    )  # fmt: skip
+    # the history of the pairs that stay, found by walking both sorted lists
+    old_key = old.first * g + old.second
+    kept_old, kept_new = np.empty(old_key.shape[0], np.int64), np.empty(old_key.shape[0], np.int64)
+    kept, m = 0, 0
+    for q in range(old_key.shape[0]):
+        while m < p and key[m] < old_key[q]:
             m += 1
-        if m < p and key[m] == k_old:
-            ft[m], nrm[m, 0], nrm[m, 1] = old_ft[q], old_n[q, 0], old_n[q, 1]
-            ka[m], kb[m], act[m], dl[m] = old_ka[q], old_kb[q], old_act[q], old_del[q]
-            win[m], gap[m] = old_win[q], old_gap[q]
-    return pi, pj, ft, nrm, ka, kb, act, dl, win, gap, worst, count[worst] if full else 0
+        if m < p and key[m] == old_key[q]:
+            kept_old[kept], kept_new[kept] = q, m
+            kept += 1
+    src, dst = kept_old[:kept], kept_new[:kept]
+    new.spring[dst], new.normal[dst] = old.spring[src], old.normal[src]
+    new.support_first[dst] = old.support_first[src]
+    new.support_second[dst] = old.support_second[src]
+    new.active[dst], new.overlap[dst] = old.active[src], old.overlap[src]
+    new.kept_plane[dst], new.kept_gap[dst] = old.kept_plane[src], old.kept_gap[src]
+    return new, worst, count[worst] if full else 0
 
 
 @_compiled
 def _servo(deltas, ks, count, target, limit):
-    """Wall move dz (along its normal) making Σ k (δ + dz)_+^{3/2} = target, |dz| ≤ limit."""
+    """Wall move dz (along its normal) making Σ F_n(δ + dz) = target (:func:`hertz_force`
+    of the Hertz constants ``ks``), |dz| ≤ limit; Newton's method from dz = 0."""
     if count == 0:
         return limit
     dz = 0.0
@@ -649,9 +778,8 @@ def _servo(deltas, ks, count, target, limit):
         for m in range(count):
             d = deltas[m] + dz
             if d > 0.0:
-                sd = math.sqrt(d)
-                f += ks[m] * d * sd
-                df += 1.5 * ks[m] * sd
+                f += hertz_force(ks[m], d)
+                df += hertz_stiffness(ks[m], d)
         if df <= 0.0:
             return limit
         step = f / df
@@ -661,23 +789,35 @@ def _servo(deltas, ks, count, target, limit):
     return min(max(dz, -limit), limit)
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@_inlined
+def _apart(p, active, spring, overlap, normal_force, kept_plane):
+    """Pair p is not in contact: no force, no tangential spring, no kept plane."""
+    active[p], spring[p], overlap[p], normal_force[p], kept_plane[p] = 0, 0.0, 0.0, 0.0, -1
+
+
+# The per-pair and per-grain work takes the arrays of the records, unpacked by the stage
+# that loops over them: numba counts a reference at every read of a named tuple's field,
+# which made the step 3.5 times slower when the records reached the loop bodies.
+@_inlined
 def _pair(
-    p, params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, work,
-    pos, vel, spin, cos_a, sin_a,
-    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
+    p, params, shape, edge_normal, corner, facet, sharp, tag,
+    radius, bounding_radius, mass, position, velocity, spin, cos_a, sin_a,
+    first, second, spring, normal, support_first, support_second, active, overlap,
+    kept_plane, kept_gap, normal_force, point, work, out,
 ):  # fmt: skip
-    """Contact and force of grain pair p: updates its state (``pact`` … ``ppt``) and writes
-    what it adds to the grains to ``out[p]``: force on j (x, y), torque on j and on i (before
-    the rocking damping), the rocking torque, elastic energy, |contact force| (N, N·m, J).
-    Touches nothing of other pairs or of the grains, so pairs can run in parallel."""
+    """Contact and force of grain pair p, with the arrays of :class:`Outline`, :class:`Body`,
+    :class:`Motion` and :class:`PairState`: updates the pair's state and writes what it adds
+    to the grains to ``out[p]``: force on j (x, y), torque on j and on i (before the rocking
+    damping), the rocking torque, elastic energy, |contact force| (N, N·m, J). Touches
+    nothing of other pairs or of the grains, so pairs can run in parallel."""
     dt = params.dt
-    i, j = pi[p], pj[p]
+    pos, vel = position, velocity
+    i, j = first[p], second[p]
     dx, dy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
     dist2 = dx * dx + dy * dy
-    rb = rbound[i] + rbound[j]
+    rb = bounding_radius[i] + bounding_radius[j]
     if dist2 >= rb * rb or dist2 == 0.0:
-        pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
+        _apart(p, active, spring, overlap, normal_force, kept_plane)
         return
     rstar = radius[i] * radius[j] / (radius[i] + radius[j])
     scale, spread = 1.0, 0.0
@@ -688,29 +828,29 @@ def _pair(
         px = pos[i, 0] + (radius[i] - 0.5 * delta) * nx
         py = pos[i, 1] + (radius[i] - 0.5 * delta) * ny
     else:
-        tx, ty = pn[p, 0], pn[p, 1]
+        tx, ty = normal[p, 0], normal[p, 1]
         if tx == 0.0 and ty == 0.0:
             dist = math.sqrt(dist2)
             tx, ty = dx / dist, dy / dist
-        if pwin[p] >= 0:  # no overlap moved by more than |Δd| + 2(|Δθ_i| + |Δθ_j|)·rb
+        if kept_plane[p] >= 0:  # no overlap moved by more than |Δd| + 2(|Δθ_i| + |Δθ_j|)·rb
             move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
             move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
-            pgap[p] -= 2.0 * move * dt
-        delta, nx, ny, px, py, pka[p], pkb[p], scale, spread, pwin[p], pgap[p] = (
-            polygon_pair(
-                shape, enorm, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i],
-                sin_a[i], pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty, pka[p],
-                pkb[p], pwin[p], pgap[p],
-                max(params.contact_smoothing * rstar,
-                    params.overlap_smoothing * max(facet[i], facet[j]) * pdel[p]),
-                sharp[i] or sharp[j],
-            )
+            kept_gap[p] -= 2.0 * move * dt
+        tau = max(params.contact_smoothing * rstar,
+                  params.overlap_smoothing * max(facet[i], facet[j]) * overlap[p])  # fmt: skip
+        (delta, nx, ny, px, py, support_first[p], support_second[p], scale, spread,
+         kept_plane[p], kept_gap[p]) = polygon_pair(
+            shape, edge_normal, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
+            pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty,
+            support_first[p], support_second[p], kept_plane[p], kept_gap[p], tau,
+            sharp[i] or sharp[j],
         )  # fmt: skip
     if delta <= 0.0:
-        pact[p], pft[p], pdel[p], pfn[p], pwin[p] = 0, 0.0, 0.0, 0.0, -1
-        pn[p, 0], pn[p, 1] = nx, ny
+        _apart(p, active, spring, overlap, normal_force, kept_plane)
+        normal[p, 0], normal[p, 1] = nx, ny
         return
-    fs_t = pft[p] * (pn[p, 0] * nx + pn[p, 1] * ny) if pact[p] else 0.0
+    turn = normal[p, 0] * nx + normal[p, 1] * ny  # the spring follows t as n turns
+    fs_t = spring[p] * turn if active[p] else 0.0
     rix, riy = px - pos[i, 0], py - pos[i, 1]
     rjx, rjy = px - pos[j, 0], py - pos[j, 1]
     vx = vel[j, 0] - spin[j] * rjy - vel[i, 0] + spin[i] * riy
@@ -730,23 +870,34 @@ def _pair(
     out[p, 0], out[p, 1] = fx, fy
     out[p, 2], out[p, 3] = rjx * fy - rjy * fx, rix * fy - riy * fx
     out[p, 4], out[p, 5], out[p, 6] = rock, en, math.sqrt(fn * fn + ft * ft)
-    pact[p], pft[p], pdel[p], pfn[p] = 1, fs_t, delta, fn
-    pn[p, 0], pn[p, 1], ppt[p, 0], ppt[p, 1] = nx, ny, px, py
+    active[p], spring[p], overlap[p], normal_force[p] = 1, fs_t, delta, fn
+    normal[p, 0], normal[p, 1] = nx, ny
+    point[p, 0], point[p, 1] = px, py
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@_inlined
+def _wall_apart(a, w, active, spring, overlap, normal_force):
+    """Grain a does not touch wall w: no force, no tangential spring."""
+    active[a, w], spring[a, w], overlap[a, w], normal_force[a, w] = 0, 0.0, 0.0, 0.0
+
+
+@_inlined
 def _walls_of(
-    a, params, shape, corner, facet, tag, radius, rbound, mass, work, pos, vel, spin, cos_a,
-    sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
+    a, params, shape, corner, facet, tag, radius, bounding_radius, mass,
+    position, velocity, spin, cos_a, sin_a, wall_normal, wall_offset,
+    spring, support, active, overlap, normal_force, point, force, torque, work, wout,
 ):  # fmt: skip
-    """Contacts of grain a with every wall: updates their state and the grain's force and
-    torque, and writes elastic energy and |contact force| (J, N) to ``wout[a, w]``."""
+    """Contacts of grain a with every wall, with the arrays of :class:`Outline`,
+    :class:`Body`, :class:`Motion`, :class:`Boundary` (``wall_normal``, ``wall_offset``) and
+    :class:`WallState`: updates their state and the grain's force and torque, and writes
+    elastic energy and |contact force| (J, N) to ``wout[a, w]``."""
     dt = params.dt
-    for w in range(woff.shape[0]):
-        ux, uy = wnorm[w, 0], wnorm[w, 1]
-        gap = pos[a, 0] * ux + pos[a, 1] * uy - woff[w]
-        if gap >= rbound[a]:
-            wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
+    pos, vel = position, velocity
+    for w in range(wall_offset.shape[0]):
+        ux, uy = wall_normal[w, 0], wall_normal[w, 1]
+        gap = pos[a, 0] * ux + pos[a, 1] * uy - wall_offset[w]
+        if gap >= bounding_radius[a]:
+            _wall_apart(a, w, active, spring, overlap, normal_force)
             continue
         spread = 0.0
         if tag[a] == DISK:
@@ -756,26 +907,26 @@ def _walls_of(
         else:
             c, s = cos_a[a], sin_a[a]
             dx, dy = -(c * ux + s * uy), s * ux - c * uy
-            k = _support(shape, a, dx, dy, wka[a, w])
-            wka[a, w] = k
+            k = _support(shape, a, dx, dy, support[a, w])
+            support[a, w] = k
             bx, by = shape[a, k, 0], shape[a, k, 1]
             h = bx * dx + by * dy
             tau = max(params.contact_smoothing * radius[a],
-                      params.overlap_smoothing * facet[a] * wdel[a, w])  # fmt: skip
+                      params.overlap_smoothing * facet[a] * overlap[a, w])  # fmt: skip
             if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
                 h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
-            delta = woff[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
+            delta = wall_offset[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
             # at the (blended) deepest vertex, the gradient of U, moved halfway to
             # the wall (same torque: the force is normal to it)
             px = pos[a, 0] + c * bx - s * by + 0.5 * delta * ux
             py = pos[a, 1] + s * bx + c * by + 0.5 * delta * uy
         if delta <= 0.0:
-            wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 0, 0.0, 0.0, 0.0
+            _wall_apart(a, w, active, spring, overlap, normal_force)
             continue
         nx, ny = -ux, -uy
         rx, ry = px - pos[a, 0], py - pos[a, 1]
         vx, vy = -(vel[a, 0] - spin[a] * ry), -(vel[a, 1] + spin[a] * rx)
-        fs_t = wft[a, w] if wact[a, w] else 0.0
+        fs_t = spring[a, w] if active[a, w] else 0.0
         fn, ft, fs_t, en = contact_law(
             delta, radius[a], mass[a], params.young_grain_wall, params.shear_grain_wall,
             params.friction_grain_wall, params.damping,
@@ -791,52 +942,74 @@ def _walls_of(
                 delta, radius[a], mass[a], params.young_grain_wall, params.damping, spread
             )
             torque[a] -= rock * spin[a]
-        wact[a, w], wft[a, w], wdel[a, w], wfn[a, w] = 1, fs_t, delta, fn
-        wpt[a, w, 0], wpt[a, w, 1] = px, py
+        active[a, w], spring[a, w], overlap[a, w], normal_force[a, w] = 1, fs_t, delta, fn
+        point[a, w, 0], point[a, w, 1] = px, py
 
 
 CHUNKS = 64  # pairs and grains are split in this many chunks for the threads (any count works)
 
 # the stages that run in parallel: small functions, so that numba's parallel passes see only
-# the loop over chunks (over the whole of advance they took tens of minutes to compile)
+# the loop over chunks (over the whole of advance they took tens of minutes to compile). They
+# read the records' fields one by one before the parallel loop: inside it numba loses the
+# writes to arrays reached through a named tuple, and so it does after ``a, b = record``
+# (numba issues 5872, 7135)
 _parallel = njit(cache=True, error_model="numpy", parallel=True)
 
 
 @_parallel
-def _pairs(
-    params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
-    pos, vel, spin, cos_a, sin_a,
-    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out,
-):  # fmt: skip
+def _pairs(params, outline, body, motion, cos_a, sin_a, pairs, works, out):
     """:func:`_pair` for every pair, in parallel over chunks (scratch ``works[chunk]``)."""
-    npair = pi.shape[0]
+    shape, edge_normal, corner = outline.shape, outline.edge_normal, outline.corner
+    facet, sharp, tag = outline.facet, outline.sharp, outline.tag
+    radius, bounding_radius, mass = body.radius, body.bounding_radius, body.mass
+    position, velocity, spin = motion.position, motion.velocity, motion.spin
+    first, second, spring, normal = pairs.first, pairs.second, pairs.spring, pairs.normal
+    support_first, support_second = pairs.support_first, pairs.support_second
+    active, overlap, kept_plane, kept_gap = (
+        pairs.active, pairs.overlap, pairs.kept_plane, pairs.kept_gap
+    )  # fmt: skip
+    normal_force, point = pairs.normal_force, pairs.point
+    npair = first.shape[0]
     for c in prange(CHUNKS):
         for p in range(c * npair // CHUNKS, (c + 1) * npair // CHUNKS):
-            _pair(p, params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass,
-                  works[c], pos, vel, spin, cos_a, sin_a,
-                  pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
+            _pair(
+                p, params, shape, edge_normal, corner, facet, sharp, tag,
+                radius, bounding_radius, mass, position, velocity, spin, cos_a, sin_a,
+                first, second, spring, normal, support_first, support_second, active, overlap,
+                kept_plane, kept_gap, normal_force, point, works[c], out,
+            )  # fmt: skip
 
 
 @_parallel
 def _walls(
-    params, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin, cos_a, sin_a,
-    wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt, wout,
+    params, outline, body, motion, cos_a, sin_a, boundary, walls, force, torque, works, wout,
 ):  # fmt: skip
     """:func:`_walls_of` for every grain, in parallel over chunks of grains."""
-    g = pos.shape[0]
+    shape, corner, facet, tag = outline.shape, outline.corner, outline.facet, outline.tag
+    radius, bounding_radius, mass = body.radius, body.bounding_radius, body.mass
+    position, velocity, spin = motion.position, motion.velocity, motion.spin
+    wall_normal, wall_offset = boundary.normal, boundary.offset
+    spring, support, active = walls.spring, walls.support, walls.active
+    overlap, normal_force, point = walls.overlap, walls.normal_force, walls.point
+    g = position.shape[0]
     for c in prange(CHUNKS):
         for a in range(c * g // CHUNKS, (c + 1) * g // CHUNKS):
-            _walls_of(a, params, shape, corner, facet, tag, radius, rbound, mass, works[c],
-                      pos, vel, spin, cos_a, sin_a, wnorm, woff, force, torque,
-                      wft, wka, wact, wdel, wfn, wpt, wout)  # fmt: skip
+            _walls_of(
+                a, params, shape, corner, facet, tag, radius, bounding_radius, mass,
+                position, velocity, spin, cos_a, sin_a, wall_normal, wall_offset,
+                spring, support, active, overlap, normal_force, point, force, torque,
+                works[c], wout,
+            )  # fmt: skip
 
 
 @_parallel
-def _integrate(dt, half_skin2, turn, mass, inertia, force, torque, pos, ang, vel, spin,
-               pos_built, grain):  # fmt: skip
-    """Symplectic Euler for every grain (rotation only if ``turn``); per grain into ``grain``
-    (G, 4): kinetic and rotational energy (J), |net force| (N), 1 if it moved beyond skin/2
-    since the build."""
+def _integrate(params, half_skin2, body, force, torque, motion, grain):
+    """Symplectic Euler for every grain (rotation only if ``params.rotate``); per grain into
+    ``grain`` (G, 4): kinetic and rotational energy (J), |net force| (N), 1 if it moved
+    beyond skin/2 (``half_skin2`` = (skin/2)², m²) since the build."""
+    dt, turn, mass, inertia = params.dt, params.rotate, body.mass, body.inertia
+    pos, ang, vel, spin = motion.position, motion.angle, motion.velocity, motion.spin
+    pos_built = motion.position_at_build
     for a in prange(pos.shape[0]):
         grain[a, 2] = math.sqrt(force[a, 0] * force[a, 0] + force[a, 1] * force[a, 1])
         vel[a, 0] += force[a, 0] / mass[a] * dt
@@ -854,15 +1027,7 @@ def _integrate(dt, half_skin2, turn, mass, inertia, force, torque, pos, ang, vel
 
 
 @_compiled
-def advance(
-    n_steps, params,
-    shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, inertia,
-    pos, ang, vel, spin, pos_built,
-    wnorm, woff, wctrl, wtarget,
-    pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt,
-    wft, wka, wact, wdel, wfn, wpt,
-    rebuild, tr_kin, tr_rot, tr_el, tr_wf, tr_wo, tr_unb,
-):  # fmt: skip
+def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebuild, series):
     """Run ``n_steps`` symplectic-Euler steps (v += F/m dt, x += v dt; same for ω, θ).
 
     Per step: Verlet rebuild if any grain moved more than skin/2 since the last build (or
@@ -870,30 +1035,36 @@ def advance(
     their forces summed onto the grains in pair order; grain–wall contacts
     (:func:`_walls_of`, in parallel over grains); the servo of the force-controlled walls;
     integration (in parallel over grains). Every sum is taken in a fixed order, so the
-    result is the same bit for bit whatever the number of threads. Traces per step:
-    translational and rotational kinetic energy ``tr_kin``, ``tr_rot`` (J), elastic energy
-    ``tr_el`` (J), wall forces ``tr_wf`` (N) and offsets ``tr_wo`` (m), and the
-    unbalanced-force ratio ``tr_unb``: the mean magnitude of the net force on a grain over
-    the mean magnitude of a contact force (grain–grain and grain–wall, normal and
-    tangential; inf with no contact). ``facet`` (G,) is f = (L/ρ)²/6 of each outline (module
-    docstring); the overlaps ``pdel``, ``wdel`` (m) of the last step set τ; ``sharp`` (G,)
-    flags outlines with a corner sharper than :data:`SHARP_TURN` (see polygon_pair);
-    ``pwin``, ``pgap`` are the kept planes of :func:`polygon_pair`.
+    result is the same bit for bit whatever the number of threads. ``motion``, the offsets
+    of ``boundary``, the wall contacts ``walls`` (:class:`WallState`) and the arrays of
+    ``pairs`` are advanced in place; the overlaps of the last step set τ. Into ``series``
+    (:class:`Series`) per step: translational and rotational kinetic energy, elastic energy,
+    wall forces and offsets, and the unbalanced-force ratio: the mean magnitude of the net
+    force on a grain over the mean magnitude of a contact force (grain–grain and
+    grain–wall, normal and tangential; inf with no contact).
 
-    Returns (status, step, grain, pairs, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin,
-    pgap, pfn, ppt);
-    status NOT_FINITE names the first step and grain whose state stopped being finite,
-    TOO_MANY_PAIRS the step and the grain whose Verlet neighbours (``pairs`` of them) exceed
-    ``params.pair_limit`` (the pair arrays then come back empty).
+    Returns (status, step, grain, neighbours, builds, pairs), ``pairs`` the
+    :class:`PairState` of the last build; status NOT_FINITE names the first step and grain
+    whose state stopped being finite, TOO_MANY_PAIRS the step and the grain whose Verlet
+    neighbours (``neighbours`` of them) exceed ``params.pair_limit`` (``pairs`` then comes
+    back empty).
     """
-    g, nw = pos.shape[0], woff.shape[0]
-    dt = params.dt
+    g, nw = motion.position.shape[0], boundary.offset.shape[0]
+    pos, ang, mass, radius = motion.position, motion.angle, body.mass, body.radius
+    offset, controlled, target = boundary.offset, boundary.controlled, boundary.target
+    wall_active, wall_overlap = walls.active, walls.overlap
+    wall_normal_force = walls.normal_force
+    kinetic_series, rotational_series, elastic_series = (
+        series.kinetic, series.rotational, series.elastic
+    )  # fmt: skip
+    wall_force, wall_offset, unbalanced = series.wall_force, series.wall_offset, series.unbalanced
+    first, second, active = pairs.first, pairs.second, pairs.active
     force = np.zeros((g, 2))
     torque = np.zeros(g)
     cos_a, sin_a = np.ones(g), np.zeros(g)
-    rotate = np.any(tag != DISK)  # disk pairs never need the body frame
-    works = np.empty((CHUNKS, 14 + shape.shape[1], 8))
-    out = np.zeros((pi.shape[0], 7))
+    rotate = np.any(outline.tag != DISK)  # disk pairs never need the body frame
+    works = np.empty((CHUNKS, 14 + outline.shape.shape[1], 8))
+    out = np.zeros((pairs.first.shape[0], 7))
     wout = np.zeros((g, nw, 2))
     grain = np.zeros((g, 4))  # kinetic, rotational energy, |net force|, moved beyond skin/2
     s_del, s_k = np.empty((nw, g)), np.empty((nw, g))
@@ -903,18 +1074,14 @@ def advance(
     half_skin2 = 0.25 * params.skin * params.skin
     for step in range(n_steps):
         if rebuild:
-            pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, worst, most = build_pairs(
-                pos, rbound, params.skin, params.pair_limit,
-                pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap,
-            )  # fmt: skip
-            npair = pi.shape[0]
+            pairs, worst, most = build_pairs(
+                pos, body.bounding_radius, params.skin, params.pair_limit, pairs
+            )
             if worst >= 0:
-                pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
-                return (TOO_MANY_PAIRS, step, worst, most, builds,
-                        pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
-            pfn, ppt = np.zeros(npair), np.zeros((npair, 2))
-            out = np.zeros((npair, 7))
-            pos_built[:, :] = pos
+                return TOO_MANY_PAIRS, step, worst, most, builds, pairs
+            first, second, active = pairs.first, pairs.second, pairs.active
+            out = np.zeros((first.shape[0], 7))
+            motion.position_at_build[:, :] = pos
             builds += 1
             rebuild = False
         for a in range(g):
@@ -923,15 +1090,12 @@ def advance(
             force[a, 0], force[a, 1] = mass[a] * params.gravity_x, mass[a] * params.gravity_y
             torque[a] = 0.0
         # ---------------------------------------------------------------- grain–grain
-        npair = pi.shape[0]
-        _pairs(params, shape, enorm, corner, facet, sharp, tag, radius, rbound, mass, works,
-               pos, vel, spin, cos_a, sin_a,
-               pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt, out)  # fmt: skip
+        _pairs(params, outline, body, motion, cos_a, sin_a, pairs, works, out)
         elastic, contact_force, contact_count = 0.0, 0.0, 0
-        for p in range(npair):
-            if pact[p] == 0:
+        for p in range(first.shape[0]):
+            if active[p] == 0:
                 continue
-            i, j = pi[p], pj[p]
+            i, j = first[p], second[p]
             force[j, 0] += out[p, 0]
             force[j, 1] += out[p, 1]
             force[i, 0] -= out[p, 0]
@@ -944,63 +1108,65 @@ def advance(
             contact_force += out[p, 6]
             contact_count += 1
         # ---------------------------------------------------------------- grain–wall
-        _walls(params, shape, corner, facet, tag, radius, rbound, mass, works, pos, vel, spin,
-               cos_a, sin_a, wnorm, woff, force, torque, wft, wka, wact, wdel, wfn, wpt,
-               wout)  # fmt: skip
+        _walls(params, outline, body, motion, cos_a, sin_a, boundary, walls, force, torque,
+               works, wout)  # fmt: skip
         for w in range(nw):
             wf[w] = 0.0
             s_cnt[w] = 0
         for a in range(g):
             for w in range(nw):
-                if wact[a, w] == 0:
+                if wall_active[a, w] == 0:
                     continue
                 elastic += wout[a, w, 0]
                 contact_force += wout[a, w, 1]
                 contact_count += 1
-                wf[w] += wfn[a, w]
-                if wctrl[w]:
-                    s_del[w, s_cnt[w]] = wdel[a, w]
-                    s_k[w, s_cnt[w]] = 4.0 / 3.0 * params.young_grain_wall * math.sqrt(radius[a])
+                wf[w] += wall_normal_force[a, w]
+                if controlled[w]:
+                    s_del[w, s_cnt[w]] = wall_overlap[a, w]
+                    s_k[w, s_cnt[w]] = hertz_constant(params.young_grain_wall, radius[a])
                     s_cnt[w] += 1
         # ---------------------------------------------------------------- servo, integration
         for w in range(nw):
-            tr_wf[step, w] = wf[w]
-            if wctrl[w]:
-                woff[w] += _servo(s_del[w], s_k[w], s_cnt[w], wtarget[w], params.servo_step)
-            tr_wo[step, w] = woff[w]
-        _integrate(dt, half_skin2, params.rotate, mass, inertia, force, torque, pos, ang,
-                   vel, spin, pos_built, grain)  # fmt: skip
+            wall_force[step, w] = wf[w]
+            if controlled[w]:
+                offset[w] += _servo(s_del[w], s_k[w], s_cnt[w], target[w], params.servo_step)
+            wall_offset[step, w] = offset[w]
+        _integrate(params, half_skin2, body, force, torque, motion, grain)
         kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
             if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
                     and math.isfinite(ang[a])):  # fmt: skip
-                return (NOT_FINITE, step, a, 0, builds,
-                        pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt)  # fmt: skip
+                return NOT_FINITE, step, a, 0, builds, pairs
             net_force += grain[a, 2]
             kinetic += grain[a, 0]
             rotation += grain[a, 1]
             if grain[a, 3] > 0.0:
                 rebuild = True
-        tr_kin[step], tr_rot[step], tr_el[step] = kinetic, rotation, elastic
-        tr_unb[step] = (
+        kinetic_series[step], rotational_series[step], elastic_series[step] = (
+            kinetic, rotation, elastic
+        )  # fmt: skip
+        unbalanced[step] = (
             net_force * contact_count / (g * contact_force) if contact_force > 0.0 else np.inf
         )
-    return OK, n_steps, -1, 0, builds, pi, pj, pft, pn, pka, pkb, pact, pdel, pwin, pgap, pfn, ppt
+    return OK, n_steps, -1, 0, builds, pairs
 
 
 @_compiled
-def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff, limit):
+def overlaps(outline, body, motion, boundary, limit):
     """(i, j, δ, worst, pairs): every overlapping grain pair and grain–wall pair (j = −1 −
     wall); or, when a grain's bounding circle overlaps more than ``limit`` others, none and
     the grain with the most of them (``worst``, else −1) and their number."""
+    shape, radius, tag = outline.shape, body.radius, outline.tag
+    pos, ang = motion.position, motion.angle
+    wall_normal, wall_offset = boundary.normal, boundary.offset
     g = pos.shape[0]
     work = np.empty((14 + shape.shape[1], 8))
-    e = np.zeros(0, np.int64)
-    built = build_pairs(pos, rbound, 0.0, limit, e, e, np.zeros(0), np.zeros((0, 2)), e, e, e,
-                        np.zeros(0), e, np.zeros(0))  # fmt: skip
-    pi, pj = built[0], built[1]
-    if built[10] >= 0:
-        return e, e, np.zeros(0), built[10], built[11]
+    e, f = np.zeros(0, np.int64), np.zeros(0)
+    none = PairState(e, e, f, np.zeros((0, 2)), e, e, e, f, e, f, f, np.zeros((0, 2)))
+    built, worst, most = build_pairs(pos, body.bounding_radius, 0.0, limit, none)
+    if worst >= 0:
+        return e, e, f, worst, most
+    pi, pj = built.first, built.second
     oi, oj, od = [], [], []
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
@@ -1012,7 +1178,7 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff, l
             delta = radius[i] + radius[j] - dist
         else:
             delta = polygon_pair(
-                shape, enorm, corner, work, i, j,
+                shape, outline.edge_normal, outline.corner, work, i, j,
                 pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
                 pos[j, 0], pos[j, 1], math.cos(ang[j]), math.sin(ang[j]), dx / dist, dy / dist,
                 -1, -1, -1, 0.0, 0.0, True,
@@ -1023,14 +1189,14 @@ def overlaps(shape, enorm, corner, tag, radius, rbound, pos, ang, wnorm, woff, l
             od.append(delta)
     for a in range(g):
         c, s = math.cos(ang[a]), math.sin(ang[a])
-        for w in range(woff.shape[0]):
-            ux, uy = wnorm[w, 0], wnorm[w, 1]
+        for w in range(wall_offset.shape[0]):
+            ux, uy = wall_normal[w, 0], wall_normal[w, 1]
             if tag[a] == DISK:
-                delta = radius[a] - (pos[a, 0] * ux + pos[a, 1] * uy - woff[w])
+                delta = radius[a] - (pos[a, 0] * ux + pos[a, 1] * uy - wall_offset[w])
             else:
                 k = _support(shape, a, -(c * ux + s * uy), s * ux - c * uy, -1)
                 ax, ay = _world(shape, a, k, pos[a, 0], pos[a, 1], c, s)
-                delta = woff[w] - (ax * ux + ay * uy)
+                delta = wall_offset[w] - (ax * ux + ay * uy)
             if delta > 0.0:
                 oi.append(a)
                 oj.append(-1 - w)

@@ -5,10 +5,14 @@ symbol     meaning
 =========  ==================================================================
 Y*, G*     effective moduli, 1/Y* = Σ(1−ν²)/Y, 1/G* = Σ(2−ν)/G, Pa
 e          restitution coefficient of a binary head-on collision
-c          normal damping coefficient, F_d = −c·√(m*·S_n)·v_n with S_n = 2Y*√(R*δ)
+c          normal damping coefficient, F_d = −c·√(m*·S_n)·v_n, S_n = dF_n/dδ = 3/2·k·√δ
 γ          the same in reduced units, γ = c·√(3/2)
 Δt_crit    π·L_min/(0.1631ν + 0.8766)·√(ρ/G), s (Rayleigh time of the smallest grain)
 =========  ==================================================================
+
+The normal law is the DEM's Hertz law F_n = kδ^{3/2} with the tangent stiffness S_n
+(:func:`pfdem.dem.kernels.hertz_force`, :func:`~pfdem.dem.kernels.hertz_stiffness`), so
+√(m*·S_n) = √(3/2)·√(m*k)·δ^{1/4}.
 
 Why a calibration: with F = kδ^{3/2} + γ√(m*k)·δ^{1/4}·δ̇ the scalings δ = δ₀x,
 t = (δ₀/v₀)τ with δ₀ = (m*v₀²/k)^{2/5} reduce a collision to x'' = −x^{3/2} − γx^{1/4}x',
@@ -60,8 +64,8 @@ def _restitution(gamma: float) -> float:
 def damping_coefficient(restitution: float) -> float:
     """Coefficient c of F_d = −c·√(m*·S_n)·v_n that gives restitution ``restitution``.
 
-    Exact for the contact law of :func:`pfdem.dem.kernels.contact_law` at any impact speed
-    (see the module docstring); 0 for e = 1.
+    Exact for the Hertz contact law of :func:`pfdem.dem.kernels.contact_law` at any impact
+    speed (see the module docstring); 0 for e = 1.
     """
     if not 0.0 < restitution <= 1.0:
         raise ValueError(f"restitution must be in (0, 1], got {restitution}")
