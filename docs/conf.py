@@ -32,7 +32,7 @@ extensions = [
     "pfdem_docs",
 ]
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "gallery"]
+exclude_patterns = ["_build", "gallery", "case_notes"]
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3
 autodoc_member_order = "bysource"

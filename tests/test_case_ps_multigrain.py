@@ -13,6 +13,7 @@ from pfdem.cases import pressure_solution_multigrain as ps
 from pfdem.config import MaterialParams
 from pfdem.coupling import dem_to_pf, pf_to_dem, pressure
 from pfdem.geometry import polygon
+from pfdem.geometry.sphericity import INDICES
 from pfdem.io import netcdf, schema
 
 CASE = "pressure_solution_multigrain"
@@ -21,7 +22,7 @@ LISTED = (
     "vertical_strain",
     "compacity",
     "compacity_net",
-    *(f"mean_sphericity_{k}" for k in ps.SPHERICITY_INDICES),
+    *(f"mean_sphericity_{k}" for k in INDICES),
     "eta_integral",
     "solute_integral",
     "mass_total",
@@ -29,7 +30,7 @@ LISTED = (
     "k0",
     "phase_variables",
 )
-PER_GRAIN = tuple(f"grain_sphericity_{k}" for k in ps.SPHERICITY_INDICES)
+PER_GRAIN = tuple(f"grain_sphericity_{k}" for k in INDICES)
 
 
 @pytest.fixture(scope="module")

@@ -12,13 +12,14 @@ from pfdem import cli
 from pfdem import phasefield as pf
 from pfdem.cases import pressure_solution_two_grains as ps
 from pfdem.coupling import pf_to_dem, pressure_solution
+from pfdem.geometry.sphericity import INDICES
 from pfdem.io import checkpoint, netcdf, schema
 
 CASE = "pressure_solution_two_grains"
 LISTED = (
     "time",
     "vertical_strain",
-    *ps.SPHERICITY_NAMES,
+    *(f"sphericity_{k}" for k in INDICES),
     "energy_mechanical_centre",
     "energy_chemical_centre",
     "energy_total_centre",

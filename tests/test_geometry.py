@@ -296,3 +296,12 @@ def test_redistribute_straightens_sides_within_the_tolerance_only():
     np.testing.assert_allclose(np.roll(flat, -shift, axis=0), square, atol=1e-12)
     kept = polygon.redistribute(noisy, corner_turn=0.2, straighten=1e-6)
     assert np.sort(np.abs(polygon.turning(kept)))[-5] > 1e-4
+
+
+def test_crossing_chord_of_two_circles_is_their_common_chord():
+    """Two unit circles (2000-gons) at centre distance d cross on the chord 2√(1 − d²/4)."""
+    d = 1.2
+    a = polygon.disk(np.ones(1), 2000)[0]
+    b = a + np.array([d, 0.0])
+    assert polygon.crossing_chord(a, b) == pytest.approx(2 * np.sqrt(1 - d * d / 4), rel=1e-5)
+    assert polygon.crossing_chord(a, a + np.array([2.5, 0.0])) == 0.0

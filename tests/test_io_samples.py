@@ -39,7 +39,7 @@ def test_given_disks_are_loaded_in_the_box_of_their_extent(loaded, tmp_path):
     config = cli.resolve("disk_dissolution", None, [f"case_params.sample.file={path}"])
     state = disk_dissolution.build(config)
     g = loaded.grains
-    assert state.grains.count == 24 and state.converged
+    assert state.grains.count == 24 and state.relaxation.converged
     np.testing.assert_allclose(state.initial_radius, g.radius, rtol=0, atol=0)
     x0, x1, _, _ = box(state.walls)
     assert (x0, x1) == pytest.approx(((g.position[:, 0] - g.radius).min(),

@@ -5,8 +5,9 @@ key, default, unit, meaning and bounds; a nested section (:func:`pfdem.config.se
 expanded in place as ``section.key`` rows with the defaults the holding case gives it.
 
 * ``.. pfdem-sections::`` — one table per shared section of :data:`pfdem.config.SECTIONS`.
-* ``.. pfdem-cases::`` — one section per built-in case: its module docstring, its ``Params``,
-  and its ``DEFAULTS`` and ``PROFILES`` overrides.
+* ``.. pfdem-cases::`` — one section per built-in case: its module docstring, its notes
+  (``docs/case_notes/<case>.rst``, if any), its ``Params``, and its ``DEFAULTS`` and
+  ``PROFILES`` overrides.
 * ``.. pfdem-schema::`` — every run-file variable of :data:`pfdem.io.schema.VARIABLES`.
 * ``.. pfdem-campaigns::`` — every ``campaigns/<name>/campaign.yaml``: case, description,
   run-sheet columns and profiles.
@@ -33,6 +34,7 @@ from pfdem.io import schema
 
 BOUNDS = {"gt": ">", "ge": "≥", "lt": "<", "le": "≤"}
 CAMPAIGNS = Path(__file__).resolve().parents[2] / "campaigns"
+CASE_NOTES = Path(__file__).resolve().parents[1] / "case_notes"  # a case's longer notes
 
 
 def plain_bars(line: str) -> str:
@@ -129,6 +131,10 @@ class Cases(_Rst):
             self.depends(config, module)
             out += [f".. _case-{name}:", "", f"``{name}``", "~" * (len(name) + 4), ""]
             out += [f".. automodule:: {module_name}", "   :no-members:", ""]
+            notes = CASE_NOTES / f"{name}.rst"
+            if notes.exists():
+                self.depends(notes)
+                out += [*notes.read_text().splitlines(), ""]
             out += ["Parameters (``case_params``)", "^" * 28, ""]
             out += params_table(module.Params, "case_params.")
             out += ["Overrides", "^" * 9, ""]

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pfdem import dem
-from pfdem.cases import oedometer
+from pfdem.cases import iteration_progress, no_criterion, oedometer
 from pfdem.config import Config, SampleParams, param, section
 from pfdem.dem import sample
 from pfdem.dem.walls import box
@@ -41,12 +41,12 @@ class State:
     walls: Walls
     contacts: Contacts
     reference_height: float  # m, box height of the built sample
-    converged: bool
+    relaxation: oedometer.Relaxation
 
 
 def _state(iteration: int, stage: dem.Stage, height: float, built: bool = True) -> State:
     return State(iteration, stage.grains, stage.walls, stage.contacts, height,
-                 stage.converged and built)  # fmt: skip
+                 oedometer.Relaxation.of(stage, built))  # fmt: skip
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
@@ -70,19 +70,14 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     return _state(state.iteration + 1, stage, state.reference_height)
 
 
-def done(state: State, config: Config) -> bool:
-    return False  # the driver stops at run.max_iterations
-
-
-def progress(state: State, config: Config) -> float:
-    return min(1.0, state.iteration / config.run.max_iterations)
+done, progress = no_criterion, iteration_progress  # the driver stops at run.max_iterations
 
 
 def record(state: State) -> dict[str, float]:
     return {
         "iteration": state.iteration,
         **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
-        "converged": int(state.converged),
+        **state.relaxation.record(),  # steps, converged, residual, dt
     }
 
 

@@ -81,6 +81,16 @@ class Case(Protocol):
 MEMBERS = ("Params", "State", "build", "step", "done", "progress", "record", "snapshot", "static")
 
 
+def no_criterion(state: Any, config: Config) -> bool:
+    """The ``done`` of a case that runs for ``run.max_iterations``."""
+    return False
+
+
+def iteration_progress(state: Any, config: Config) -> float:
+    """The ``progress`` of a case that runs for ``run.max_iterations``."""
+    return min(1.0, state.iteration / config.run.max_iterations)
+
+
 def available() -> dict[str, str]:
     """Every case name and its module: the built-in ones and those of installed packages."""
     found = {e.name: e.value for e in entry_points(group=GROUP)}

@@ -79,11 +79,7 @@ class State:
     contacts: Contacts
     initial_radius: np.ndarray  # (G,) m
     reference_height: float  # m, H₀
-    dem_steps: int
-    converged: bool
-    unbalanced: float  # 1, residual of the relaxation's force balance
-    dt: float  # s
-    dt_ratio: float
+    relaxation: oedometer.Relaxation
     scheduled: float  # 1, f_s
 
 
@@ -119,11 +115,7 @@ def _state(
         contacts=stage.contacts,
         initial_radius=initial_radius,
         reference_height=float(height),
-        dem_steps=stage.steps,
-        converged=stage.converged and built,
-        unbalanced=stage.unbalanced,
-        dt=stage.dt,
-        dt_ratio=stage.dt_ratio,
+        relaxation=oedometer.Relaxation.of(stage, built),
         scheduled=scheduled,
     )
 
@@ -178,11 +170,7 @@ def record(state: State) -> dict[str, float]:
         "dissolved_fraction_total": lost / area0,
         "dissolved_area": lost,
         **oedometer.observables(g, state.walls, state.contacts, state.reference_height),
-        "dem_steps": state.dem_steps,
-        "converged": int(state.converged),
-        "unbalanced_force": state.unbalanced,
-        "dt_dem": state.dt,
-        "dt_ratio": state.dt_ratio,
+        **state.relaxation.record(),
     }
 
 

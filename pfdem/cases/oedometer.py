@@ -1,10 +1,13 @@
-"""What every oedometer case records: the measured observables and the snapshot of a state.
+"""What every oedometer case records: the measured observables, the report of the last
+relaxation and the snapshot of a state.
 
 Shared by the DEM-only and the PFDEM oedometer cases so that their run files hold the same
 variables under the same names (:mod:`pfdem.io.schema`).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -46,6 +49,30 @@ def check_sample(p: SampleParams) -> None:
                 f"case_params.sample: the {name} and their fractions need the same length "
                 f"({len(sizes)} and {len(fractions)})"
             )
+
+
+@dataclass(frozen=True, slots=True)
+class Relaxation:
+    """What the relaxation of an iteration reported; recorded with the iteration, so that a
+    record taken out of equilibrium says so."""
+
+    steps: int
+    converged: bool  # False: it (or the loadings of the sample it follows) stopped at its cap
+    unbalanced: float  # 1, residual of its force balance
+    dt: float  # s
+    dt_ratio: float  # 1, dt / critical time step
+
+    @staticmethod
+    def of(stage: dem.Stage, built: bool = True) -> Relaxation:
+        """The report of ``stage``; ``built`` False: the sample's loadings did not converge."""
+        return Relaxation(stage.steps, stage.converged and built, stage.unbalanced, stage.dt,
+                          stage.dt_ratio)  # fmt: skip
+
+    def record(self) -> dict[str, float]:
+        """Its variables of the run file (:mod:`pfdem.io.schema`)."""
+        return {"dem_steps": self.steps, "converged": int(self.converged),
+                "unbalanced_force": self.unbalanced, "dt_dem": self.dt,
+                "dt_ratio": self.dt_ratio}  # fmt: skip
 
 
 def observables(

@@ -17,12 +17,8 @@ One PFDEM iteration, as in the paper:
    radius are removed (recorded),
 4. the DEM relaxes the oedometer to equilibrium, and the observables are measured.
 
-The acid energy is e = 96·16h/3 by default (``tilt_fraction``), the original code's e = 32·16h:
-there the front moves by a small fraction of its width per iteration, curvature is a ~1/200
-correction to it and the grain interior stays at η = 1, so a square dissolves as uniform
-erosion would (``benchmarks/square_erosion.py``: a 420 µm square dissolved to 40 % of its area
-is within 1.3 % of its side of the square of the same area, 11.9 % at the former 0.5·16h/3
-with contours).
+Why the default acid energy keeps squares square: ``docs/case_notes/oedometer_acid.rst``
+(shown with the case in the documentation).
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
 ``dissolve: false`` is the no-dissolution control: steps 1–3 are skipped (no material
@@ -126,11 +122,7 @@ class State:
     size_reduction: float  # 1, achieved mean R_eq drop / R̄_d,0 in the last iteration
     removed: int  # grains removed in the last iteration
     lost_area: float  # m², detached pieces dropped so far (counted as dissolved)
-    dem_steps: int
-    converged: bool
-    unbalanced: float  # 1, residual of the relaxation's force balance
-    dt: float  # s
-    dt_ratio: float
+    relaxation: oedometer.Relaxation
     scheduled: float = 0.0  # 1, f_s
 
 
@@ -165,8 +157,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         initial_area=initial_area, dissolvable_ids=g.ident[diss],
         patch_radius=float(np.linalg.norm(g.shape[diss], axis=-1).max()),
         reference_height=float(y1 - y0), gain=1.0, size_reduction=0.0, removed=0,
-        lost_area=0.0, dem_steps=stage.steps, converged=stage.converged and made.converged,
-        unbalanced=stage.unbalanced, dt=stage.dt, dt_ratio=stage.dt_ratio,
+        lost_area=0.0, relaxation=oedometer.Relaxation.of(stage, made.converged),
     )  # fmt: skip
 
 
@@ -183,8 +174,7 @@ def _next(state: State, config: Config, relaxed: dem.Stage, **changes) -> State:
     reported, the schedule's f_s, and the caller's ``changes``."""
     return dataclasses.replace(
         state, iteration=state.iteration + 1, grains=relaxed.grains, walls=relaxed.walls,
-        contacts=relaxed.contacts, dem_steps=relaxed.steps, converged=relaxed.converged,
-        unbalanced=relaxed.unbalanced, dt=relaxed.dt, dt_ratio=relaxed.dt_ratio,
+        contacts=relaxed.contacts, relaxation=oedometer.Relaxation.of(relaxed),
         scheduled=_scheduled(state, config, state.iteration + 1), **changes,
     )  # fmt: skip
 
@@ -264,11 +254,7 @@ def record(state: State) -> dict[str, float]:
         "size_reduction": state.size_reduction,
         **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
         "grains_removed": state.removed,
-        "dem_steps": state.dem_steps,
-        "converged": int(state.converged),
-        "unbalanced_force": state.unbalanced,
-        "dt_dem": state.dt,
-        "dt_ratio": state.dt_ratio,
+        **state.relaxation.record(),
     }  # fmt: skip
 
 

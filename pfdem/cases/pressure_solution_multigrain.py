@@ -9,26 +9,14 @@ wall holds the line force ``line_force_factor``·Y·R̄ N/m: the paper's table g
 solution (kind DISSOLVABLE). The phase-field mesh is the box ± ``mesh_margin``·R̄, fixed for
 the run.
 
-One iteration (design rule 2), from the state left by the previous one — a DEM equilibrium
-whose fields have followed the grains, with the source maps of the next interval:
-
-1. ``pf_steps`` phase-field steps (Table 3: 8 of dt₀ = 0.01 s, the levels control halving
-   dt₀ as the mean |E_d| on contact nodes crosses 0.07/0.15/0.25, the original's values)
-   with the state's E_mec and κ_c maps;
-2. each grain's field is cut from its shared variable (:func:`pfdem.coupling.pressure.split`)
-   and its η = ½ outline becomes the new polygon (body frame at the new centroid, m = σA,
-   I = σJ with the grain's areal density σ kept), at rest;
-3. DEM to equilibrium (:func:`pfdem.dem.relax`, force-controlled top wall);
-4. every grain's field is moved by the grain's rigid motion
-   (:func:`pfdem.coupling.dem_to_pf.follow`: inverse rotation and translation, bilinear over
-   the whole field, ∫η restored); the grains are coloured again on their new positions
-   (:func:`~pfdem.coupling.dem_to_pf.assign_variables`: no two grains within reach share a
-   variable; the number of variables is whatever the colouring needs) and the shared
-   variables are summed back;
-5. κ_c map of the new fields (appendix E), solute moved out of the nodes it cannot stay on
-   (appendix F), E_mec of every grain–grain contact of the equilibrium:
-   U = (2/5)·k·δ^{5/2}, k = 4/3·Y*·√R*, spread as α·min(η_i, η_j)·U/∫min(η_i, η_j) over the
-   contact zone (grain–wall contacts carry no E_mec, as in the paper).
+One iteration is :func:`pfdem.coupling.pressure_solution.iterate` (its module docstring
+lists the stages) with the DEM as mechanics: ``pf_steps`` phase-field steps (Table 3: 8 of
+dt₀ = 0.01 s, the levels control halving dt₀ as the mean |E_d| on contact nodes crosses
+0.07/0.15/0.25, the original's values); the η = ½ outlines become the grains' polygons, at
+rest; the DEM relaxes to equilibrium under the force-controlled top wall; the fields follow
+the grains' rigid motions, the grains are coloured again, and the κ_c map, the solute moved
+out and the E_mec of every grain–grain contact (U = (2/5)·k·δ^{5/2}, k = 4/3·Y*·√R*; the
+walls carry none, as in the paper) make the sources of the next interval.
 
 So a record holds one instant: the time after the interval, the strain, stresses and
 compacities of the equilibrium that followed it, the sphericities of its outlines.
@@ -37,26 +25,9 @@ Every stage conserves Σ∫η + ∫c to round-off (phase-field step; follow's in
 correction; split/merge are a partition and a sum; move-out moves amounts), so the total is
 conserved by the whole iteration; ``mass_total`` records it.
 
-Overlaps made by the phase field: f_loc has no η_iη_j term, so where a contact's solute makes
-χc exceed E_mec both order parameters grow into the pore corners beside the contact (neck
-growth) and their η = ½ outlines come to overlap more than the DEM left them, now and then
-by 20–40 % of a radius on one contact. The next DEM stage pushes such a pair apart and the
-strain drops in that iteration (stick-slip, the multigrain face of the two-grain case's
-relaxation); the profiles raise ``dem.overlap_limit``, an input check, to 0.6 for that.
-
-α calibration (once, at build): two disks of radius R̄ on the run's mesh, pressed together by
-the force one column of mean grains carries under the line force, F = σ_I·2R̄, overlap by
-δ = (F/k)^{2/3} with the full Hertz constant (√R* included; the original omitted it and got
-δ ≈ 930 µm > 2R̄); α sets that contact's peak E_mec to ``calibration_level`` (0.06: Table
-3's α = 0.06·Σ min η, against the stability level 0.2 of the two-grain case; 8 quick grains
-over 10 iterations reach a strain of 0.0051 at 0.06 and 0.0062 at 0.2, the time step control
-then allowing 0.78 s of phase-field time instead of 0.21 s). A contact loaded like the
-calibration pair then sits at that level, a contact twice as loaded at 2^{5/3} times it.
-
-Phase-field section (profiles ``quick`` and ``paper``): Table 3 mapped to SI (κ_η 0.01 →
-1e-14 J/m, κ_c 50 → 5e-11 m²/s, χ 0.5, L 1, dt₀ 0.01 s) and the double-well height of the
-original code, h = 20κ/w²/16 = 1.25e-6 J/m³ (its f_loc had no factor 16; w = 3 cell
-diagonals ≈ 100 µm), so w_slope = √(κ/2h) = 63 µm and the cosine width is 99 µm.
+Overlaps the phase field makes, the calibration of α and how Table 3 maps to SI:
+``docs/case_notes/pressure_solution_multigrain.rst`` (shown with the case in the
+documentation).
 
 =========  ==================================================================
 symbol     meaning
@@ -77,13 +48,13 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pfdem import dem
-from pfdem.cases import oedometer
+from pfdem.cases import iteration_progress, no_criterion, oedometer
 from pfdem.config import Config, ConfigError, SampleParams, param
 from pfdem.coupling import energy, pressure
 from pfdem.coupling import pressure_solution as ps
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import WidthLength, sphericity
+from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices
 from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
 
@@ -105,9 +76,6 @@ PROFILES = {
     "quick": {"case_params.sample.grains": 8, "run.max_iterations": 10},
     "paper": {},
 }
-
-SPHERICITY_INDICES = ("area", "diameter", "circle_ratio", "perimeter", "width_length")
-
 
 @dataclass(frozen=True, slots=True)
 class Params:
@@ -144,23 +112,6 @@ class Params:
 
 
 @dataclass(frozen=True, slots=True)
-class Measures:
-    """What one iteration records besides the oedometer observables (SI)."""
-
-    sphericity: np.ndarray  # (G, 5) 1, indices in SPHERICITY_INDICES order
-    eta_integral: float  # m²
-    solute_integral: float  # m²
-    dt_pf: float  # s, mean phase-field step of the interval (0 at build)
-    interpolation_change: float  # 1, largest relative ∫η change of a move before correction
-    solute_moved: float  # m²
-    dem_steps: int
-    converged: bool
-    unbalanced: float  # 1, residual of the relaxation's force balance
-    dt_dem: float  # s
-    dt_ratio: float  # 1
-
-
-@dataclass(frozen=True, slots=True)
 class State:
     """Checkpointed state: the DEM equilibrium, the fields on it (shared phase variables,
     ``sources.colouring`` says which grains each holds) and the maps of the next interval."""
@@ -175,7 +126,9 @@ class State:
     alpha: float
     calibration_overlap: float  # m
     reference_height: float  # m, H₀
-    measures: Measures
+    sphericity: np.ndarray  # (G, 5) 1, of the outlines, indices in INDICES order
+    balance: ps.Balance
+    relaxation: oedometer.Relaxation
 
 
 def mesh(state: State, config: Config) -> ps.Mesh:
@@ -190,11 +143,7 @@ def _mean_radius(p: Params) -> float:
 
 def _check(config: Config) -> None:
     p = config.case_params
-    if config.phasefield.mode != "pressure_solution":
-        raise ConfigError(
-            "phasefield.mode must be 'pressure_solution' for this case (start from "
-            "'pfdem defaults pressure_solution_multigrain')"
-        )
+    ps.check_mode(config, "pressure_solution_multigrain")
     oedometer.check_sample(p.sample)
     if p.sample.dissolvable_fraction != 0.0:
         raise ConfigError("case_params.sample.dissolvable_fraction must be 0: every grain of "
@@ -219,24 +168,6 @@ def _calibrate(config: Config, m: ps.Mesh) -> tuple[float, float]:
     eta = ps.rebuild(m, polygon.disk(np.full(2, r), p.vertices) + centres[:, None, :])
     u = float(energy.elastic_energy(pressure.hertz_stiffness(material, r, r), delta))
     return energy.calibrate(eta[0], eta[1], u, ctx.mass, level=p.calibration_level), delta
-
-
-def _sphericity(outlines: np.ndarray, config: Config) -> np.ndarray:
-    s = sphericity(outlines, width_length=config.case_params.width_length)
-    return np.stack([s.area, s.diameter, s.circle_ratio, s.perimeter, s.width_to_length], -1)
-
-
-def _measures(m: ps.Mesh, config: Config, sources: ps.Sources, outlines: np.ndarray,
-              relaxed: dem.Stage, *, mean_step=0.0, change=0.0, converged=True) -> Measures:
-    fields = sources.fields
-    return Measures(
-        sphericity=_sphericity(outlines, config),
-        eta_integral=float((fields.eta @ m.ctx.mass).sum()),
-        solute_integral=float(m.ctx.mass @ fields.c), dt_pf=mean_step,
-        interpolation_change=change, solute_moved=sources.solute_moved,
-        dem_steps=relaxed.steps, converged=relaxed.converged and converged,
-        unbalanced=relaxed.unbalanced, dt_dem=relaxed.dt, dt_ratio=relaxed.dt_ratio,
-    )  # fmt: skip
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
@@ -268,11 +199,11 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
             m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, alpha,
             config.phasefield,
         )  # fmt: skip
-    measures = _measures(m, config, sources, outlines, stage, converged=made.converged)
     return State(
         iteration=0, time=0.0, grains=grains, walls=stage.walls, contacts=stage.contacts,
         sources=sources, extent=extent, alpha=alpha, calibration_overlap=delta,
-        reference_height=y1 - y0, measures=measures,
+        reference_height=y1 - y0, sphericity=sphericity_indices(outlines, p.width_length),
+        balance=ps.balance(m, sources), relaxation=oedometer.Relaxation.of(stage, made.converged),
     )  # fmt: skip
 
 
@@ -289,56 +220,38 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         iteration=state.iteration + 1, clock=clock,
     )  # fmt: skip
     relaxed = it.motion.report
-    measures = _measures(
-        m, config, it.sources, dem.world_vertices(it.shaped), relaxed,
-        mean_step=it.mean_step, change=it.interpolation_change,
-    )  # fmt: skip
     return replace(
         state, iteration=state.iteration + 1, time=state.time + it.elapsed,
         grains=relaxed.grains, walls=relaxed.walls, contacts=relaxed.contacts,
-        sources=it.sources, measures=measures,
+        sources=it.sources,
+        sphericity=sphericity_indices(dem.world_vertices(it.shaped), p.width_length),
+        balance=ps.balance(m, it.sources, it), relaxation=oedometer.Relaxation.of(relaxed),
     )  # fmt: skip
 
 
-def done(state: State, config: Config) -> bool:
-    return False
-
-
-def progress(state: State, config: Config) -> float:
-    return min(1.0, state.iteration / config.run.max_iterations)
+done, progress = no_criterion, iteration_progress
 
 
 def record(state: State) -> dict[str, float]:
     """Per-iteration scalars (names and units of :mod:`pfdem.io.schema`)."""
-    m = state.measures
-    out = {
+    mean = state.sphericity.mean(axis=0)
+    return {
         "iteration": state.iteration,
         "time": state.time,
         **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
-        "eta_integral": m.eta_integral,
-        "solute_integral": m.solute_integral,
-        "mass_total": m.eta_integral + m.solute_integral,
-        "dt_pf": m.dt_pf,
+        **state.balance.record(),
         "phase_variables": len(state.sources.fields.eta),
-        "interpolation_change": m.interpolation_change,
-        "solute_moved": m.solute_moved,
-        "dem_steps": m.dem_steps,
-        "converged": int(m.converged),
-        "unbalanced_force": m.unbalanced,
-        "dt_dem": m.dt_dem,
-        "dt_ratio": m.dt_ratio,
+        **state.relaxation.record(),
+        **dict(zip((f"mean_sphericity_{k}" for k in INDICES), mean.tolist(),
+                    strict=True)),
     }
-    mean = m.sphericity.mean(axis=0)
-    names = (f"mean_sphericity_{k}" for k in SPHERICITY_INDICES)
-    out.update(zip(names, mean.tolist(), strict=True))
-    return out
 
 
 def snapshot(state: State) -> dict[str, np.ndarray]:
     out = oedometer.snapshot(state.iteration, state.grains, state.walls, state.contacts)
     out["phase_variable"] = state.sources.colouring.variable
-    for k, name in enumerate(SPHERICITY_INDICES):
-        out[f"grain_sphericity_{name}"] = state.measures.sphericity[:, k]
+    for k, name in enumerate(INDICES):
+        out[f"grain_sphericity_{name}"] = state.sphericity[:, k]
     return out
 
 

@@ -22,46 +22,9 @@ One iteration, from the state left by the previous one:
    (unless ``move_out`` is false);
 4. new κ_c map (appendix E) and E_mec map for the next interval; measures for the record.
 
-Mechanical energy: U = (2/5)·k·δ^{5/2} with the Hertz stiffness k = 4/3·Y*·√R*, R* = R/2,
-and E_mec = α·min(η₁, η₂)·U/∫min(η₁, η₂) dA (paper eq. e_mec). α is calibrated once, at
-build, on the initial contact itself so that its peak E_mec equals ``calibration_level``
-(0.2, the paper's stability level): with δ held, U is constant and ∫E_mec = α·U stays fixed,
-so E_mec falls as the contact zone widens — the paper's (and the original code's) behaviour,
-with k and δ entering through U (they would change E_mec in a run where δ or the load varies).
-
-Why the grains only approach by default: with χ = 0.5 the solute that accumulates in the
-contact makes χc exceed E_mec there, and both order parameters regrow into the contact zone
-(f_loc has no η_iη_j term, so nothing keeps them apart); the extreme extents then report
-an overlap up to 2δ and a two-way move (the original's) pushes the grains apart by several
-µm and back, a relaxation oscillation of the strain. Approach-only moves leave that
-superposed zone to E_mec, which dissolves it, and give a monotonic, stick-slip creep.
-
-Vertical strain ε = Σ(approach)/H₀: the cumulative rigid approach of the grains over the
-initial column height H₀ = d₀ + 2R (d₀ the initial centre distance); the original code
-divided the same approach by 4R (2.5 % larger than H₀ at δ = 0.1R). The centroid distance is
-not used because dissolution and precipitation move the centroids without any approach.
-
-What creep exponent to expect. With δ held, ∫E_mec = α·U is fixed and spread over the
-contact zone, whose width a grows with the approach u of two disks as a ≈ 2√(R·u), so
-E_mec ∝ 1/a ∝ u^{-1/2}. Under reaction control (solute carried off fast: large κ_c, small
-L) the contact dissolves at a normal speed ∝ L·E_mec, so du/dt ∝ u^{-1/2} and u ∝ t^{2/3}.
-Under diffusion control (small κ_c) the solute made over the width a must diffuse out across
-a, a flux ∝ κ_c·E_mec/a shared by a width a: du/dt ∝ κ_c/a³ ∝ u^{-3/2} and u ∝ t^{2/5}. The
-paper's 1/3 is the three-dimensional, diffusion-controlled value (a² ∝ u, area ∝ a²); a 2D
-model is expected between 2/5 and 2/3, not at 1/3. What the case gives (paper profile, 1000
-iterations, log–log slope after the first 20 % of the records): 0.34 with Table 2
-(κ_c = 5e-11 m²/s, ε = 0.15 at 1150 s), 0.50 with κ_c × 100 (ε = 0.51: the approach reaches
-R, where a ≈ 2√(R·u) no longer holds and a saturates) and 0.14 with κ_c / 100 (ε = 0.013:
-the solute left in the contact brings χc up to E_mec, so the contact stops dissolving — an
-equilibrium limit, not the thin-film diffusion of the argument). Neither limit is reached
-cleanly, and Table 2's run sits near 1/3 between them by its parameters, not by geometry.
-
-The case's ``DEFAULTS`` carry Table 2 into the ``phasefield`` section (κ_η 0.01 → 1e-14
-J/m, κ_c 50 → 5e-11 m²/s, χ 0.5, L 1, dt₀ 0.2 s, levels control) and the double-well
-height of the original code, h = 20κ/w²/16 = 6.3e-5 J/m³ (its f_loc had no factor 16;
-w = 14.09 µm), which gives w_slope = √(κ/2h) = 8.9 µm and a cosine rebuild width of 14.0 µm,
-the original's. ``build`` refuses a config whose phasefield mode is not
-``pressure_solution``.
+The calibration of α, why the grains only approach by default, the creep exponent to expect
+and how Table 2 maps to SI: ``docs/case_notes/pressure_solution_two_grains.rst`` (shown with
+the case in the documentation).
 
 ======  ==============================================================
 symbol  meaning
@@ -83,11 +46,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pfdem import dem
+from pfdem.cases import iteration_progress, no_criterion
 from pfdem.config import Config, ConfigError, param
 from pfdem.coupling import energy, pressure
 from pfdem.coupling import pressure_solution as ps
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import WidthLength, sphericity
+from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices
 from pfdem.state import DISSOLVABLE, Grains
 from pfdem.timing import UNTIMED, Clock
 
@@ -152,20 +116,14 @@ class Params:
 
 @dataclass(frozen=True, slots=True)
 class Measures:
-    """What one iteration records (SI)."""
+    """What one iteration records besides the conserved quantities (SI)."""
 
-    time: float  # s
     vertical_strain: float  # 1
     overlap_measured: float  # m, before the grains were moved
     contact_area: float  # m, chord between the outline crossings
-    eta_integral: float  # m²
-    solute_integral: float  # m²
-    dt_pf: float  # s, mean step of the interval (0 at build)
-    interpolation_change: float  # 1, largest relative ∫η change of the moves before correction
-    solute_moved: float  # m², solute moved out of the grains
     energy_mechanical_centre: float  # J/m³
     energy_chemical_centre: float  # J/m³
-    sphericity: np.ndarray  # (5,) grain 0: area, diameter, circle ratio, perimeter, w/l
+    sphericity: np.ndarray  # (5,) grain 0, indices in INDICES order
 
 
 @dataclass(frozen=True, slots=True)
@@ -179,6 +137,7 @@ class State:
     grains: Grains  # the two grains at their last positions
     sources: ps.Sources  # eta (2, N), c (N,) and the maps of the next interval
     outlines: np.ndarray  # (2, V, 2) m  world frame, as extracted and moved
+    balance: ps.Balance
     measures: Measures
 
 
@@ -191,12 +150,8 @@ def mesh(config: Config) -> ps.Mesh:
 
 
 def _check(config: Config, width: float) -> None:
-    p, params = config.case_params, config.phasefield
-    if params.mode != "pressure_solution":
-        raise ConfigError(
-            "phasefield.mode must be 'pressure_solution' for this case (start from "
-            "'pfdem defaults pressure_solution_two_grains')"
-        )
+    p = config.case_params
+    ps.check_mode(config, "pressure_solution_two_grains")
     half = 0.5 * width
     reach_along = (1.0 - 0.5 * p.overlap) + 1.0 + half / p.radius
     reach_across = 1.0 + half / p.radius
@@ -207,52 +162,18 @@ def _check(config: Config, width: float) -> None:
         )
 
 
-def _stiffness(config: Config) -> float:
-    """Hertz k = 4/3·Y*·√R* of two equal disks (R* = R/2), N/m^{3/2}."""
-    r = config.case_params.radius
-    return float(pressure.hertz_stiffness(config.material, r, r))
-
-
-def _contact_length(a: np.ndarray, b: np.ndarray) -> float:
-    """Largest distance (m) between crossings of the closed outlines ``a`` and ``b`` (V, 2):
-    the chord of the contact zone in 2D, 0 when they do not cross twice."""
-    r = np.roll(a, -1, axis=0) - a
-    s = np.roll(b, -1, axis=0) - b
-    denom = r[:, None, 0] * s[None, :, 1] - r[:, None, 1] * s[None, :, 0]
-    qp = b[None, :, :] - a[:, None, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (qp[..., 0] * s[None, :, 1] - qp[..., 1] * s[None, :, 0]) / denom
-        v = (qp[..., 0] * r[:, None, 1] - qp[..., 1] * r[:, None, 0]) / denom
-    hit = (denom != 0) & (t >= 0) & (t < 1) & (v >= 0) & (v < 1)
-    points = (a[:, None, :] + t[..., None] * r[:, None, :])[hit]
-    if len(points) < 2:
-        return 0.0
-    return float(np.max(np.linalg.norm(points[:, None] - points[None], axis=-1)))
-
-
-def _measures(m: ps.Mesh, config: Config, sources: ps.Sources, outlines: np.ndarray, *,
-              time, approach, overlap, dt, change) -> Measures:  # fmt: skip
+def _measures(m: ps.Mesh, config: Config, sources: ps.Sources, outlines: np.ndarray,
+              approach: float, overlap: float) -> Measures:  # fmt: skip
     p = config.case_params
     d0 = (2.0 - p.overlap) * p.radius
-    s = sphericity(outlines[0], width_length=p.width_length)
-    fields, ctx = sources.fields, m.ctx
-    centre_c = float((ctx.probes @ fields.c)[0])
-    eta_int = fields.eta @ ctx.mass
+    centre_c = float((m.ctx.probes @ sources.fields.c)[0])
     return Measures(
-        time=time,
         vertical_strain=approach / (d0 + 2.0 * p.radius),
         overlap_measured=overlap,
-        contact_area=_contact_length(outlines[0], outlines[1]),
-        eta_integral=float(eta_int.sum()),
-        solute_integral=float(ctx.mass @ fields.c),
-        dt_pf=dt,
-        interpolation_change=change,
-        solute_moved=sources.solute_moved,
-        energy_mechanical_centre=float((ctx.probes @ sources.mechanical)[0]),
+        contact_area=polygon.crossing_chord(outlines[0], outlines[1]),
+        energy_mechanical_centre=float((m.ctx.probes @ sources.mechanical)[0]),
         energy_chemical_centre=config.phasefield.chemical_coefficient * centre_c,
-        sphericity=np.array(
-            [s.area, s.diameter, s.circle_ratio, s.perimeter, s.width_to_length], dtype=float
-        ),
+        sphericity=sphericity_indices(outlines[0], p.width_length),
     )
 
 
@@ -268,7 +189,8 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     grains = dem.polygons(outlines, sigma, np.full(2, DISSOLVABLE))
     with clock("coupling"):
         eta = ps.rebuild(m, outlines)
-        u_el = float(energy.elastic_energy(_stiffness(config), p.overlap * p.radius))
+        k = pressure.hertz_stiffness(config.material, p.radius, p.radius)
+        u_el = float(energy.elastic_energy(k, p.overlap * p.radius))
         alpha = energy.calibrate(eta[0], eta[1], u_el, m.ctx.mass, level=p.calibration_level)
         pairs = (np.array([0]), np.array([1]), np.array([u_el]))
         sources = ps.sources(
@@ -276,11 +198,9 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
             config.phasefield, move_out=False,
         )  # fmt: skip
     overlap, _ = ps.centre_line_overlap(outlines)
-    measures = _measures(
-        m, config, sources, outlines, time=0.0, approach=0.0, overlap=overlap, dt=0.0,
-        change=0.0,
-    )  # fmt: skip
-    return State(0, p.radius, 0.0, 0.0, alpha, u_el, grains, sources, outlines, measures)
+    measures = _measures(m, config, sources, outlines, 0.0, overlap)
+    return State(0, p.radius, 0.0, 0.0, alpha, u_el, grains, sources, outlines,
+                 ps.balance(m, sources), measures)  # fmt: skip
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -296,53 +216,32 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     )  # fmt: skip
     held = it.motion.report
     approach = state.approach + held.approach
-    measures = _measures(
-        m, config, it.sources, held.outlines, time=state.time + it.elapsed, approach=approach,
-        overlap=held.overlap, dt=it.mean_step, change=it.interpolation_change,
-    )  # fmt: skip
     return replace(
         state, iteration=state.iteration + 1, time=state.time + it.elapsed, approach=approach,
-        grains=it.motion.grains, sources=it.sources, outlines=held.outlines, measures=measures,
+        grains=it.motion.grains, sources=it.sources, outlines=held.outlines,
+        balance=ps.balance(m, it.sources, it),
+        measures=_measures(m, config, it.sources, held.outlines, approach, held.overlap),
     )  # fmt: skip
 
 
-def done(state: State, config: Config) -> bool:
-    return False
-
-
-def progress(state: State, config: Config) -> float:
-    return min(1.0, state.iteration / config.run.max_iterations)
-
-
-SPHERICITY_NAMES = (
-    "sphericity_area",
-    "sphericity_diameter",
-    "sphericity_circle_ratio",
-    "sphericity_perimeter",
-    "sphericity_width_length",
-)
+done, progress = no_criterion, iteration_progress
 
 
 def record(state: State) -> dict[str, float]:
     m = state.measures
-    out = {
+    return {
         "iteration": state.iteration,
-        "time": m.time,
+        "time": state.time,
         "vertical_strain": m.vertical_strain,
         "overlap_measured": m.overlap_measured,
         "contact_area": m.contact_area,
-        "eta_integral": m.eta_integral,
-        "solute_integral": m.solute_integral,
-        "mass_total": m.eta_integral + m.solute_integral,
-        "dt_pf": m.dt_pf,
-        "interpolation_change": m.interpolation_change,
-        "solute_moved": m.solute_moved,
+        **state.balance.record(),
         "energy_mechanical_centre": m.energy_mechanical_centre,
         "energy_chemical_centre": m.energy_chemical_centre,
         "energy_total_centre": m.energy_mechanical_centre - m.energy_chemical_centre,
+        **dict(zip((f"sphericity_{k}" for k in INDICES), m.sphericity.tolist(),
+                    strict=True)),
     }
-    out.update(zip(SPHERICITY_NAMES, m.sphericity.tolist(), strict=True))
-    return out
 
 
 def snapshot(state: State) -> dict[str, np.ndarray]:

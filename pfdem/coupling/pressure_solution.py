@@ -30,7 +30,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem import phasefield as pf
-from pfdem.config import DEMParams, MaterialParams, PhaseFieldParams
+from pfdem.config import Config, ConfigError, DEMParams, MaterialParams, PhaseFieldParams
 from pfdem.coupling import dem_to_pf, energy, pf_to_dem, pressure
 from pfdem.geometry import polygon
 from pfdem.state import Contacts, Fields, Grains, Walls
@@ -108,6 +108,46 @@ class Iteration:
     elapsed: float  # s, phase-field time of the interval
     mean_step: float  # s
     interpolation_change: float  # 1, largest relative ∫η change of a move before correction
+
+
+@dataclass(frozen=True, slots=True)
+class Balance:
+    """What a state holds of the conserved Σ∫η + ∫c, and what the interval that made it
+    changed on the way (SI; recorded every iteration)."""
+
+    eta_integral: float  # m², Σ∫η of the grains
+    solute_integral: float  # m², ∫c
+    dt_pf: float  # s, mean phase-field step of the interval (0 at build)
+    interpolation_change: float  # 1, largest relative ∫η change of a move before correction
+    solute_moved: float  # m², solute moved out of the grains
+
+    def record(self) -> dict[str, float]:
+        """Its variables of the run file, with ``mass_total`` = Σ∫η + ∫c."""
+        return {"eta_integral": self.eta_integral, "solute_integral": self.solute_integral,
+                "mass_total": self.eta_integral + self.solute_integral, "dt_pf": self.dt_pf,
+                "interpolation_change": self.interpolation_change,
+                "solute_moved": self.solute_moved}  # fmt: skip
+
+
+def balance(m: Mesh, sources: Sources, it: Iteration | None = None) -> Balance:
+    """The :class:`Balance` of ``sources`` after iteration ``it`` (None: the built state)."""
+    ctx, fields = m.ctx, sources.fields
+    return Balance(
+        eta_integral=float((fields.eta @ ctx.mass).sum()),
+        solute_integral=float(ctx.mass @ fields.c),
+        dt_pf=it.mean_step if it else 0.0,
+        interpolation_change=it.interpolation_change if it else 0.0,
+        solute_moved=sources.solute_moved,
+    )
+
+
+def check_mode(config: Config, case: str) -> None:
+    """A one-line error unless ``config`` runs the phase field in pressure-solution mode."""
+    if config.phasefield.mode != "pressure_solution":
+        raise ConfigError(
+            f"phasefield.mode must be 'pressure_solution' for this case (start from "
+            f"'pfdem defaults {case}')"
+        )
 
 
 def pictures(m: Mesh, fields: Fields) -> dict[str, np.ndarray]:

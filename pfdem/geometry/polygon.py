@@ -274,3 +274,20 @@ def redistribute(vertices: np.ndarray, corner_turn: float, straighten: float = 0
                 out[first + 1 : first + k + 1] = a + np.arange(1, k + 1)[:, None] / (k + 1) * chord
             first += k + 1
     return out
+
+
+def crossing_chord(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest distance (m) between crossings of the closed outlines ``a`` and ``b`` (V, 2) m:
+    the chord of their contact zone in 2D, 0 when they do not cross twice."""
+    r = np.roll(a, -1, axis=0) - a
+    s = np.roll(b, -1, axis=0) - b
+    denom = r[:, None, 0] * s[None, :, 1] - r[:, None, 1] * s[None, :, 0]
+    qp = b[None, :, :] - a[:, None, :]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qp[..., 0] * s[None, :, 1] - qp[..., 1] * s[None, :, 0]) / denom
+        v = (qp[..., 0] * r[:, None, 1] - qp[..., 1] * r[:, None, 0]) / denom
+    hit = (denom != 0) & (t >= 0) & (t < 1) & (v >= 0) & (v < 1)
+    points = (a[:, None, :] + t[..., None] * r[:, None, :])[hit]
+    if len(points) < 2:
+        return 0.0
+    return float(np.max(np.linalg.norm(points[:, None] - points[None], axis=-1)))

@@ -62,6 +62,9 @@ class Sphericity:
 
 WidthLength = Literal["feret", "min_rectangle"]
 
+INDICES = ("area", "diameter", "circle_ratio", "perimeter", "width_length")
+"""The names of the five indices in the order of :func:`sphericity_indices` (and in run files)."""
+
 
 def sphericity(
     vertices: np.ndarray, rtol: float = INSCRIBED_RTOL, width_length: WidthLength = "feret"
@@ -97,3 +100,10 @@ def sphericity(
         length=length,
         width=width,
     )
+
+
+def sphericity_indices(vertices: np.ndarray, width_length: WidthLength = "feret") -> np.ndarray:
+    """The five indices of :func:`sphericity` stacked in :data:`INDICES` order: shape (5,)
+    for one polygon (V, 2) m, (G, 5) for G polygons (G, V, 2) m."""
+    s = sphericity(vertices, width_length=width_length)
+    return np.stack([s.area, s.diameter, s.circle_ratio, s.perimeter, s.width_to_length], -1)
