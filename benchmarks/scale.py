@@ -2,17 +2,22 @@
 
 For each case and grain count, one subprocess builds the default sample (seed 0) and runs a
 few iterations, and reports the build time, DEM steps per relaxation, DEM / phase-field /
-coupling seconds per iteration, peak memory and the fraction of converged relaxations (the
-build's included); then the fitted exponent of each cost in N. One JSON object per line.
+coupling seconds per iteration, the DEM's grain-steps per second, peak memory and the fraction
+of converged relaxations (the build's included); then the fitted exponent in N of each cost,
+of the steps and of the grain-step rate, so that the DEM's exponent reads as 1 + that of the
+steps − that of the rate. One JSON object per line; ``--threads`` sets numba's
+threads (default ``NUMBA_NUM_THREADS`` or all cores).
 
     python benchmarks/scale.py                       # 300, 1000, 3000, 10000 grains
     python benchmarks/scale.py --grains 300 1000 --iterations 3 --cases disk_dissolution
+    python benchmarks/scale.py --threads 1                # one core
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -50,6 +55,7 @@ def measure(case_name: str, grains: int, iterations: int) -> dict:
         "build": build,
         "steps": float(np.mean(steps)),
         "dem": float(np.mean([r["wall_time_dem"] for r in records[1:]])),
+        "rate": float(grains * np.sum(steps) / np.sum([r["wall_time_dem"] for r in records[1:]])),
         "pf": float(np.mean([r["wall_time_pf"] for r in records[1:]])),
         "coupling": float(np.mean([r["wall_time_coupling"] for r in records[1:]])),
         "converged": float(np.mean(converged)),
@@ -61,7 +67,8 @@ def measure(case_name: str, grains: int, iterations: int) -> dict:
 
 
 UNITS = {"build": "s", "steps": "steps", "dem": "s", "pf": "s", "coupling": "s",
-         "converged": "1", "unbalanced": "1", "memory": "MiB"}  # fmt: skip
+         "rate": "grain-steps/s", "converged": "1", "unbalanced": "1", "memory": "MiB"}  # fmt: skip
+FITTED = ("dem", "pf", "coupling", "build", "steps", "rate")
 
 
 def main() -> None:
@@ -69,21 +76,26 @@ def main() -> None:
     ap.add_argument("--grains", type=int, nargs="+", default=[300, 1000, 3000, 10000])
     ap.add_argument("--iterations", type=int, default=2)
     ap.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
+    ap.add_argument("--threads", type=int, help="numba threads of every run")
     ap.add_argument("--one", nargs=2, metavar=("CASE", "GRAINS"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
         print(json.dumps(measure(args.one[0], int(args.one[1]), args.iterations)))
         return
+    env = dict(os.environ)
+    if args.threads is not None:
+        env["NUMBA_NUM_THREADS"] = str(args.threads)
+    emit("threads", int(env.get("NUMBA_NUM_THREADS", os.cpu_count() or 1)), "1")
     # a tiny run first fills the compiled-code cache, so no size pays for compiling
     subprocess.run([sys.executable, __file__, "--one", args.cases[0], "12", "--iterations", "1"],
-                   capture_output=True, check=False)  # fmt: skip
+                   capture_output=True, check=False, env=env)  # fmt: skip
     for case_name in args.cases:
-        sizes, costs = [], {k: [] for k in ("dem", "pf", "coupling", "build")}
+        sizes, costs = [], {k: [] for k in FITTED}
         for n in args.grains:
             done = subprocess.run(
                 [sys.executable, __file__, "--one", case_name, str(n),
                  "--iterations", str(args.iterations)],
-                capture_output=True, text=True, check=False,
+                capture_output=True, text=True, check=False, env=env,
             )  # fmt: skip
             if done.returncode != 0:
                 emit(f"{case_name}/{n}/error", float(done.returncode), done.stderr[-300:])
@@ -100,7 +112,7 @@ def main() -> None:
                 v = np.asarray(values)
                 if np.all(v > 0):
                     slope = np.polyfit(np.log(sizes), np.log(v), 1)[0]
-                    emit(f"{case_name}/exponent/{key}", round(float(slope), 2), "1 (cost ∝ N^x)")
+                    emit(f"{case_name}/exponent/{key}", round(float(slope), 2), "1 (∝ N^x)")
 
 
 if __name__ == "__main__":

@@ -20,9 +20,10 @@ def _raw_pair(shapes, pos, ang, trial, tau, warm=(-1, -1), kept=(-1, 0.0)):
     enorm = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
     enorm /= np.linalg.norm(enorm, axis=-1, keepdims=True)
     c, s = np.cos(ang), np.sin(ang)
-    wide = bool((polygon.turning(shape) > kernels.SHARP_TURN).any())
+    turns = polygon.turning(shape)
+    wide = bool((turns > kernels.SHARP_TURN).any())
     return kernels.polygon_pair(
-        shape, enorm, _corners(shape), np.empty((14 + shape.shape[1], 8)), 0, 1,
+        shape, enorm, _corners(turns), np.empty((14 + shape.shape[1], 8)), 0, 1,
         pos[0, 0], pos[0, 1], c[0], s[0],
         pos[1, 0], pos[1, 1], c[1], s[1], trial[0], trial[1], warm[0], warm[1], kept[0], kept[1],
         tau, wide,

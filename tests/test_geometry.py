@@ -305,3 +305,12 @@ def test_crossing_chord_of_two_circles_is_their_common_chord():
     b = a + np.array([d, 0.0])
     assert polygon.crossing_chord(a, b) == pytest.approx(2 * np.sqrt(1 - d * d / 4), rel=1e-5)
     assert polygon.crossing_chord(a, a + np.array([2.5, 0.0])) == 0.0
+
+
+def test_lengths_are_numpys_norm_bit_for_bit():
+    """The DEM's outline records (edge normals, Hertz radii) use lengths; numpy's norm made
+    them before, so the numbers of every run stay the same only if these agree exactly."""
+    rng = np.random.default_rng(3)
+    v = rng.normal(size=(500, 80, 2)) * rng.lognormal(0.0, 8.0, size=(500, 1, 1))
+    assert np.array_equal(polygon.lengths(v), np.linalg.norm(v, axis=-1))
+    assert polygon.lengths(np.array([3.0, 4.0])) == 5.0

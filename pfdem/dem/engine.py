@@ -117,14 +117,15 @@ def k0_series(walls: Walls, wall_force: np.ndarray, wall_offset: np.ndarray) -> 
         return np.where(s1 > 0.0, s2 / np.where(s1 > 0.0, s1, 1.0), np.nan)
 
 
-def _corners(shape: np.ndarray) -> np.ndarray:
-    """Previous and next corner of every vertex of (G, V, 2) outlines, (G, V, 2) int.
+def _corners(turns: np.ndarray) -> np.ndarray:
+    """Previous and next corner of every vertex of outlines that turn by (G, V) rad at their
+    vertices (:func:`pfdem.geometry.polygon.turning`), (G, V, 2) int.
 
     Corners are the vertices where the outline turns (by more than 1e-6 rad); the others
     lie inside a straight side (a square given with many vertices).
     """
-    is_corner = polygon.turning(shape) > 1e-6
-    v = shape.shape[1]
+    is_corner = turns > 1e-6
+    v = turns.shape[1]
     index = np.arange(2 * v)
     twice = np.concatenate([is_corner, is_corner], axis=1)
     # next: the first corner after k in the doubled outline (suffix minimum)
@@ -164,7 +165,7 @@ def pair_limit(grains: Grains, skin: float) -> int:
     touches 6); the paper's acid sample of disks and squares (radii 280–420 µm, sides
     340–500 µm): 90 (the disks it is made from: 57).
     """
-    outline = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
+    outline = polygon.lengths(grains.shape).max(axis=-1)
     rho = np.where(grains.tag == DISK, grains.radius, outline)
     outline_area = np.abs(polygon.area(grains.shape))
     area = np.where(grains.tag == DISK, np.pi * grains.radius**2, outline_area)
@@ -173,24 +174,25 @@ def pair_limit(grains: Grains, skin: float) -> int:
     return int(min(fit + 1e-9, grains.count - 1))  # a whole bound (18: disks, no skin) stays
 
 
-def _longest_face(shape: np.ndarray) -> np.ndarray:
-    """Longest face (m) of each of the (G, V, 2) outlines: the longest chord between two
-    vertices whose outline turns by less than FLAT_TURN in all between them, (G,).
+def _longest_face(shape: np.ndarray, turning: np.ndarray) -> np.ndarray:
+    """Longest face (m) of each of the (G, V, 2) outlines that turn by (G, V) rad at their
+    vertices: the longest chord between two vertices whose outline turns by less than
+    FLAT_TURN in all between them, (G,).
 
     A square's side, however many vertices it has, and also the side of a dissolved square,
     whose contour turns a little at every vertex; an edge of an 80-gon (0.079 rad a vertex).
     The face length sets how stiffly a grain pressed on it rocks (:mod:`pfdem.dem.kernels`).
     """
-    turns = np.abs(polygon.turning(shape))
+    turns = np.abs(turning)
     v = shape.shape[1]
-    longest = np.linalg.norm(np.roll(shape, -1, axis=1) - shape, axis=-1).max(axis=-1)
+    longest = polygon.lengths(np.roll(shape, -1, axis=1) - shape).max(axis=-1)
     bent = np.zeros(turns.shape)  # turning inside the run from vertex k to k + d
     for d in range(2, v // 2 + 1):
         bent = bent + np.roll(turns, -(d - 1), axis=1)
         flat = bent < FLAT_TURN
         if not flat.any():
             break
-        chord = np.linalg.norm(np.roll(shape, -d, axis=1) - shape, axis=-1)
+        chord = polygon.lengths(np.roll(shape, -d, axis=1) - shape)
         longest = np.maximum(longest, np.where(flat, chord, 0.0).max(axis=-1))
     return longest
 
@@ -226,17 +228,19 @@ class _Work:
         shape = np.ascontiguousarray(grains.shape, dtype=float)
         edge = np.roll(shape, -1, axis=1) - shape
         normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)
-        longest2 = _longest_face(shape) ** 2
-        sharp = polygon.turning(shape).max(axis=-1) > kernels.SHARP_TURN
+        turns = polygon.turning(shape)  # (G, V) rad
+        self.concave = -turns.min(axis=-1)  # (G,) rad, largest turn back of each outline
+        longest2 = _longest_face(shape, turns) ** 2
+        sharp = turns.max(axis=-1) > kernels.SHARP_TURN
         self.outline = kernels.Outline(
             shape=shape,
-            edge_normal=normal / np.linalg.norm(normal, axis=-1, keepdims=True),
-            corner=_corners(shape),
+            edge_normal=normal / polygon.lengths(normal)[..., None],
+            corner=_corners(turns),
             facet=longest2 * grains.mass / (6.0 * grains.inertia),  # (L/ρ)²/6, kernels
             sharp=sharp.astype(np.int64),
             tag=np.ascontiguousarray(grains.tag, dtype=np.int64),
         )
-        farthest = np.linalg.norm(grains.shape, axis=-1).max(axis=-1)
+        farthest = polygon.lengths(grains.shape).max(axis=-1)
         self.body = kernels.Body(
             radius=np.ascontiguousarray(grains.radius, dtype=float),
             bounding_radius=np.where(grains.tag == DISK, grains.radius, farthest).astype(float),
@@ -362,12 +366,8 @@ class _Work:
 CONCAVE_TURN = 0.1
 
 
-def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) -> None:
-    """Finite, positive state; convex outlines; no overlap deeper than ``overlap_limit`` × the
-    smaller radius between grains (or a grain and a wall) that are not in ``known``: a
-    contact carried over from an earlier relaxation is the DEM's own equilibrium (a small
-    dissolving grain in a force chain, or a frictional packing's heaviest chain, can reach
-    0.2 R legitimately), a new one that deep is an input error."""
+def _check_state(grains: Grains) -> None:
+    """Finite positions, angles and velocities; positive masses, inertias and radii."""
     for name in ("position", "angle", "velocity", "spin"):
         arr = getattr(grains, name).reshape(grains.count, -1)
         bad = ~np.isfinite(arr).all(axis=1)
@@ -380,7 +380,15 @@ def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) 
         if bad.any():
             g = int(np.argmax(bad))
             raise DEMError(f"grain {int(grains.ident[g])} (index {g}): {name} must be > 0")
-    back = -polygon.turning(grains.shape).min(axis=-1)
+
+
+def _check_geometry(work: _Work, known: Contacts, dem: DEMParams) -> None:
+    """Convex outlines; no overlap deeper than ``overlap_limit`` × the smaller radius between
+    grains (or a grain and a wall) that are not in ``known``: a contact carried over from an
+    earlier relaxation is the DEM's own equilibrium (a small dissolving grain in a force
+    chain, or a frictional packing's heaviest chain, can reach 0.2 R legitimately), a new one
+    that deep is an input error."""
+    grains, back = work.grains, work.concave
     if back.max() > CONCAVE_TURN:
         g = int(np.argmax(back))
         raise DEMError(
@@ -388,7 +396,7 @@ def _check_input(grains: Grains, walls: Walls, known: Contacts, dem: DEMParams) 
             f"{back[g]:.3g} rad at a vertex; the contact detection climbs to supports and "
             "needs convex outlines"
         )
-    i, j, delta = overlaps(grains, walls)
+    i, j, delta = _overlaps(work)
     r = grains.radius
     limit = dem.overlap_limit * np.where(j >= 0, np.minimum(r[i], r[np.maximum(j, 0)]), r[i])
     known = np.isin(_pair_key(i, j, grains.count), _pair_key(known.i, known.j, grains.count))
@@ -414,7 +422,12 @@ def overlaps(grains: Grains, walls: Walls) -> tuple[np.ndarray, np.ndarray, np.n
 
     A grain whose bounding circle overlaps more others than :func:`pair_limit` allows is a
     DEMError (grains piled onto each other), found before the pairs are listed."""
-    w = _Work(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 0.0)
+    return _overlaps(_Work(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 0.0))
+
+
+def _overlaps(w: _Work) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`overlaps` of the state a stage starts from (its records are not advanced yet)."""
+    grains = w.grains
     limit = pair_limit(grains, 0.0)
     i, j, delta, worst, pairs = kernels.overlaps(w.outline, w.body, w.motion, w.boundary, limit)
     if worst >= 0:
@@ -512,8 +525,9 @@ def _stage(
     dt = dem.dt_fraction * crit if dt is None else float(dt)
     if not (math.isfinite(dt) and 0.0 < dt <= crit):
         raise DEMError(f"dt = {dt:.3e} s must be in (0, Δt_crit = {crit:.3e} s]")
-    _check_input(grains, walls, contacts if known is None else known, dem)
+    _check_state(grains)
     work = _Work(grains, walls, contacts, material, dem, dt)
+    _check_geometry(work, contacts if known is None else known, dem)
     r_mean = float(grains.radius.mean())
     if until_equilibrium:
         window, n_max = _limits(grains, walls, material, dem, dt, n_max)

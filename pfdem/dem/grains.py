@@ -22,7 +22,7 @@ from pfdem.state import DISK, POLYGON, Contacts, Grains
 def hertz_radius(shape: np.ndarray) -> np.ndarray:
     """The radius (G,) m a polygon takes in the Hertz law: the mean centroid-to-vertex distance
     of its body-frame outline ``shape`` (G, V, 2) m."""
-    return np.linalg.norm(shape, axis=-1).mean(axis=-1)
+    return polygon.lengths(shape).mean(axis=-1)
 
 
 def disks(

@@ -32,6 +32,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from pfdem.config import MaterialParams
+from pfdem.geometry import polygon
 from pfdem.state import DISK, Grains
 
 
@@ -77,7 +78,7 @@ def damping_coefficient(restitution: float) -> float:
 
 def smallest_length(grains: Grains) -> float:
     """L_min: smallest disk radius or smallest centroid-to-vertex distance of a polygon, m."""
-    dist = np.linalg.norm(grains.shape, axis=-1).min(axis=-1)
+    dist = polygon.lengths(grains.shape).min(axis=-1)
     return float(np.where(grains.tag == DISK, grains.radius, dist).min())
 
 
