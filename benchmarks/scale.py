@@ -1,16 +1,17 @@
 """Cost and convergence against sample size: disk_dissolution and oedometer_acid (15 % squares).
 
 For each case and grain count, one subprocess builds the default sample (seed 0) and runs a
-few iterations, and reports the build time, DEM steps per relaxation, DEM / phase-field /
-coupling seconds per iteration, the DEM's grain-steps per second, peak memory and the fraction
-of converged relaxations (the build's included); then the fitted exponent in N of each cost,
-of the steps and of the grain-step rate, so that the DEM's exponent reads as 1 + that of the
-steps − that of the rate. One JSON object per line; ``--threads`` sets numba's
-threads (default ``NUMBA_NUM_THREADS`` or all cores).
+few iterations, and reports the build time, DEM steps per relaxation and their length in
+wave-crossing times of the box (:func:`pfdem.dem.engine.crossing_time`), DEM / phase-field /
+coupling seconds per iteration, the DEM's grain-steps per second, peak memory and the
+fraction of converged relaxations (the build's included); then the fitted exponent in N of
+each cost, of the steps, crossings and grain-step rate: the DEM's exponent is 1 + that of
+the steps − that of the rate. One JSON object per line; ``--threads`` sets numba's threads
+(default ``NUMBA_NUM_THREADS`` or all cores).
 
-    python benchmarks/scale.py                       # 300, 1000, 3000, 10000 grains
+    python benchmarks/scale.py                # 300, 1000, 3000, 10000 grains
     python benchmarks/scale.py --grains 300 1000 --iterations 3 --cases disk_dissolution
-    python benchmarks/scale.py --threads 1                # one core
+    python benchmarks/scale.py --threads 1    # one core
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ def emit(name: str, value: float, unit: str) -> None:
 def measure(case_name: str, grains: int, iterations: int) -> dict:
     """Build and iterate one run in this process; the figures of one size."""
     from pfdem import cases, cli
+    from pfdem.dem.engine import crossing_time
     from pfdem.timing import Clock
 
     config = cli.resolve(case_name, None, [f"case_params.sample.grains={grains}"])
@@ -45,15 +47,19 @@ def measure(case_name: str, grains: int, iterations: int) -> dict:
     state = case.build(config)
     build = time.perf_counter() - t0
     records = [case.record(state)]
+    crossings = []  # wave-crossing times of the box per relaxation
     for _ in range(iterations):
         clock = Clock()
         state = case.step(state, config, clock)
         records.append(case.record(state) | clock.record())
+        crossing = crossing_time(state.grains, state.walls, config.material)
+        crossings.append(records[-1]["dem_steps"] * records[-1]["dt_dem"] / crossing)
     steps = [r["dem_steps"] for r in records[1:]]
     converged = [r["converged"] for r in records]
     out = {
         "build": build,
         "steps": float(np.mean(steps)),
+        "crossings": float(np.mean(crossings)),
         "dem": float(np.mean([r["wall_time_dem"] for r in records[1:]])),
         "rate": float(grains * np.sum(steps) / np.sum([r["wall_time_dem"] for r in records[1:]])),
         "pf": float(np.mean([r["wall_time_pf"] for r in records[1:]])),
@@ -66,9 +72,10 @@ def measure(case_name: str, grains: int, iterations: int) -> dict:
     return out
 
 
-UNITS = {"build": "s", "steps": "steps", "dem": "s", "pf": "s", "coupling": "s",
-         "rate": "grain-steps/s", "converged": "1", "unbalanced": "1", "memory": "MiB"}  # fmt: skip
-FITTED = ("dem", "pf", "coupling", "build", "steps", "rate")
+UNITS = {"build": "s", "steps": "steps", "crossings": "1", "dem": "s", "pf": "s",
+         "coupling": "s", "rate": "grain-steps/s", "converged": "1", "unbalanced": "1",
+         "memory": "MiB"}  # fmt: skip
+FITTED = ("dem", "pf", "coupling", "build", "steps", "crossings", "rate")
 
 
 def main() -> None:
