@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numba
 import numpy as np
 import pytest
 from scipy.ndimage import binary_dilation, binary_erosion
@@ -279,3 +280,20 @@ def test_one_and_two_threads_give_the_same_fields_bit_for_bit(monkeypatch):
     finally:
         numba.set_num_threads(before)
     assert out[0] == out[1]
+
+
+def test_largest_change_is_numpys_maximum_and_sees_non_finite_values():
+    """The step's max |Δη| (the "change" control) and its finiteness check run on numba's
+    threads; a maximum taken in chunks must be numpy's to the bit, for 1 and 2 threads."""
+    from pfdem.phasefield.integrators import largest_change
+
+    rng = np.random.default_rng(5)
+    old = rng.random((3, 10_001))
+    new = old + rng.normal(0.0, 1e-3, old.shape)
+    for threads in (1, 2):
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+        change, finite = largest_change(new, old)
+        assert finite and change == np.max(np.abs(new - old))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    new[2, 9_999] = np.nan
+    assert not largest_change(new, old)[1]

@@ -97,6 +97,25 @@ def _react_nodes(eta, c, tilt, chi, mobility, h, tau, solute):
             c[i] = c0 - (s1 - s0)
 
 
+@njit(cache=True, parallel=True)
+def largest_change(new, old):
+    """(max |new − old|, whether every value of ``new`` is finite) of two (P, N) arrays, by
+    chunks of nodes on numba's threads: a maximum does not depend on the order it is taken
+    in, so it is the same number for any count (numpy's takes one thread)."""
+    p, n = new.shape
+    chunks = (n + REACT_CHUNK - 1) // REACT_CHUNK
+    largest = np.zeros(chunks)
+    finite = np.ones(chunks, np.bool_)
+    for chunk in prange(chunks):
+        top, ok = 0.0, True
+        for j in range(p):
+            for i in range(chunk * REACT_CHUNK, min(n, (chunk + 1) * REACT_CHUNK)):
+                ok = ok and math.isfinite(new[j, i])
+                top = max(top, abs(new[j, i] - old[j, i]))
+        largest[chunk], finite[chunk] = top, ok
+    return largest.max(), finite.all()
+
+
 def diffusion_factor(eigenvalues: np.ndarray, rate: float, tau: float) -> np.ndarray:
     """exp(−τ·Lκ·λ) for the DCT-I modes; ``rate`` = Lκ (m²/s), eigenvalues (ny, nx) 1/m²."""
     return np.exp(-tau * rate * eigenvalues)

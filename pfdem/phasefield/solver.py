@@ -47,7 +47,13 @@ import numba
 import numpy as np
 
 from pfdem.config import PhaseFieldParams
-from pfdem.phasefield.integrators import diffuse_eta, diffuse_solute, diffusion_factor, react
+from pfdem.phasefield.integrators import (
+    diffuse_eta,
+    diffuse_solute,
+    diffusion_factor,
+    largest_change,
+    react,
+)
 from pfdem.phasefield.mesh import Context, Diffusion
 from pfdem.state import Fields
 
@@ -85,7 +91,8 @@ class Diagnostics:
     time: np.ndarray  # (S,) s      elapsed time at the end of each step
     dt: np.ndarray  # (S,) s
     max_change: np.ndarray  # (S,) 1   max |Δη| over nodes and variables in the step
-    contact_energy: np.ndarray  # (S,) J/m³  mean |E_d| on contact nodes (0 if none)
+    contact_energy: np.ndarray  # (S,) J/m³  mean |E_d| on contact nodes (0 if none); empty
+    # in mode "acid" unless the control is "levels"
     solute_stages: np.ndarray  # (S,) int  RKC stages of the solute diffusion
     rejected: int  # steps rejected by the "change" control
     eta_integral: np.ndarray  # (P,) m²  ∫η_j
@@ -244,6 +251,10 @@ def _advance(fields, sources, ctx, params, duration, n_steps):
     cached: dict[float, np.ndarray] = {}
     record: dict[str, list] = {k: [] for k in ("time", "dt", "change", "energy", "stages")}
     rejected, t, step, dt_next = 0, 0.0, 0, dt0
+    # the paper's §4 indicator, on the nodes that two grains share: of use in mode
+    # pressure_solution and to the "levels" control; acid patches lay every grain on one lattice
+    # without contact, where it would cost a pass over all their values every step
+    indicator = solute or params.dt_control == "levels"
 
     while (step < n_steps) if n_steps is not None else (t < duration * (1.0 - 1e-12)):
         step += 1
@@ -269,11 +280,12 @@ def _advance(fields, sources, ctx, params, duration, n_steps):
             new_eta, new_c, stages = _step(
                 eta, c, tilt, ctx, params, sources.diffusion, dt, cached[dt], solute
             )
-            if not (np.isfinite(new_eta.sum()) and np.isfinite(new_c.sum())):
+            change, finite = largest_change(new_eta, eta)
+            if not (finite and np.isfinite(new_c.sum())):
                 raise PhaseFieldError(
                     f"step {step}: the fields became non-finite (dt = {dt:.4g} s)"
                 )
-            change = float(np.max(np.abs(new_eta - eta)))
+            change = float(change)
             if params.dt_control != "change" or change <= params.max_change:
                 break
             rejected += 1
@@ -290,7 +302,8 @@ def _advance(fields, sources, ctx, params, duration, n_steps):
         record["time"].append(t)
         record["dt"].append(dt)
         record["change"].append(change)
-        record["energy"].append(_contact_energy(eta, c, tilt, chi))
+        if indicator:
+            record["energy"].append(_contact_energy(eta, c, tilt, chi))
         record["stages"].append(stages)
 
     new_fields = dataclasses.replace(fields, eta=eta, c=c if solute else np.array(fields.c))
