@@ -155,7 +155,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     return State(
         iteration=0, time=0.0, grains=g, walls=stage.walls, contacts=stage.contacts,
         initial_area=initial_area, dissolvable_ids=g.ident[diss],
-        patch_radius=float(np.linalg.norm(g.shape[diss], axis=-1).max()),
+        patch_radius=float(polygon.lengths(g.shape[diss]).max()),
         reference_height=float(y1 - y0), gain=1.0, size_reduction=0.0, removed=0,
         lost_area=0.0, relaxation=oedometer.Relaxation.of(stage, made.converged),
     )  # fmt: skip

@@ -172,7 +172,7 @@ def colour(m: Mesh, grains: Grains, margin: float | None) -> Colouring:
     m) share one (:func:`pfdem.coupling.dem_to_pf.assign_variables`); a variable per grain
     when ``margin`` is None."""
     centre = grains.position.copy()
-    reach = np.linalg.norm(grains.shape, axis=-1).max(axis=-1) + 0.5 * m.width
+    reach = polygon.lengths(grains.shape).max(axis=-1) + 0.5 * m.width
     if margin is None:
         return Colouring(np.arange(grains.count), centre, reach)
     return Colouring(dem_to_pf.assign_variables(centre, reach, margin), centre, reach)
