@@ -8,6 +8,7 @@ import pytest
 from scipy import stats
 
 from pfdem.cases import discretisation
+from pfdem.cases.discretisation.overlap_study import overlap_test
 from pfdem.cli import resolve
 from pfdem.config import ConfigError
 from pfdem.geometry import polygon
@@ -20,7 +21,7 @@ def test_grain_wall_overlap_follows_the_deepest_vertex(n, overlap):
     """An n-gon inscribed in a disk of radius R whose centre is R − δ above a wall penetrates by
     δ − R(1 − cos θ), θ the angle of the deepest vertex from the downward normal, uniform on
     [0, π/n] for a random phase: the recovered θ must pass a KS test against U(0, π/n)."""
-    test = discretisation.overlap_test(n, overlap, R, np.random.default_rng(1), 2000)
+    test = overlap_test(n, overlap, R, np.random.default_rng(1), 2000)
     delta = overlap * R
     assert np.all(test.grain_wall > 0.0)
     assert np.all(test.grain_wall <= delta * (1 + 1e-9))
@@ -34,7 +35,7 @@ def test_grain_grain_error_is_second_order_in_the_vertex_spacing():
     rng = np.random.default_rng(2)
     med = {}
     for n in (20, 40):
-        test = discretisation.overlap_test(n, 0.1, R, rng, 400)
+        test = overlap_test(n, 0.1, R, rng, 400)
         assert np.all(test.grain_grain <= 0.1 * R * (1 + 1e-9))
         med[n] = np.median(test.grain_grain / (0.1 * R) - 1.0)
     order = np.log2(med[20] / med[40])
@@ -45,8 +46,8 @@ def test_coarse_outlines_miss_small_contacts():
     """For n = 10 and δ = 0.05 R the two gaps R(1 − cos θ) can exceed δ: some contacts vanish
     (estimate 0, error −1), as the paper notes; none vanish for n = 60."""
     rng = np.random.default_rng(3)
-    coarse = discretisation.overlap_test(10, 0.05, R, rng, 200)
-    fine = discretisation.overlap_test(60, 0.05, R, rng, 200)
+    coarse = overlap_test(10, 0.05, R, rng, 200)
+    fine = overlap_test(60, 0.05, R, rng, 200)
     assert np.mean(coarse.grain_grain == 0.0) > 0.1
     assert np.all(fine.grain_grain > 0.0)
 

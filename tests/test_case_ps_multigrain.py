@@ -10,8 +10,9 @@ from scipy import ndimage
 from pfdem import cli, dem
 from pfdem import phasefield as pf
 from pfdem.cases import pressure_solution_multigrain as ps
-from pfdem.config import MaterialParams
-from pfdem.coupling import dem_to_pf, pf_to_dem, pressure
+from pfdem.config import ConfigError, MaterialParams
+from pfdem.coupling import dem_to_pf, energy, pf_to_dem, pressure
+from pfdem.coupling import pressure_solution as strategy
 from pfdem.geometry import polygon
 from pfdem.geometry.sphericity import INDICES
 from pfdem.io import netcdf, schema
@@ -48,6 +49,27 @@ def test_hertz_stiffness_and_calibration_overlap():
     assert k == pytest.approx(6.784e8, rel=1e-4)
     delta = pressure.calibration_overlap(material, 350e-6, 68.6)
     assert k * delta**1.5 == pytest.approx(68.6, rel=1e-12)
+
+
+def test_the_calibration_pair_is_pressed_by_its_force_and_sits_at_the_level():
+    """The calibration pair of two mean disks under F: outlines overlapping by δ with
+    k·δ^{3/2} = F, centred on the mesh, U = (2/5)·k·δ^{5/2}, and the α that puts its peak E_mec
+    at the level; a mesh too small for the pair is refused in one line."""
+    config = cli.resolve(CASE, "quick")
+    material, r, force, level = config.material, 350e-6, 68.6, 0.06
+    m = strategy.mesh((0.0, 2e-3, 0.0, 3e-3), config.phasefield, (48e-6, 48e-6))
+    cal = strategy.pressed_calibration(m, material, r, force, 80, level)
+    k = float(pressure.hertz_stiffness(material, r, r))
+    assert k * cal.overlap**1.5 == pytest.approx(force, rel=1e-12)
+    assert cal.energy == pytest.approx(0.4 * k * cal.overlap**2.5, rel=1e-12)
+    lower, upper = cal.outlines
+    assert lower[:, 1].max() - upper[:, 1].min() == pytest.approx(cal.overlap, rel=1e-9)
+    assert polygon.centroid(cal.outlines).mean(axis=0) == pytest.approx([1e-3, 1.5e-3])
+    source = energy.mechanical_source(cal.eta[0], cal.eta[1], cal.energy, cal.alpha, m.ctx.mass)
+    assert source.max() == pytest.approx(level, rel=1e-12)
+    small = strategy.mesh((0.0, 2e-3, 0.0, 1.2e-3), config.phasefield, (48e-6, 48e-6))
+    with pytest.raises(ConfigError, match="does not fit in the phase-field mesh"):
+        strategy.pressed_calibration(small, material, r, force, 80, level)
 
 
 def test_split_is_a_partition_that_keeps_each_grain_whole():

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from pfdem import cases
+from pfdem.cli import resolve
 from pfdem.config import ConfigError
 from pfdem.io import netcdf
 
@@ -58,3 +59,14 @@ def test_a_module_that_lacks_part_of_a_case_is_refused_in_one_line(monkeypatch):
 def test_an_unknown_case_names_the_available_ones():
     with pytest.raises(ConfigError, match="unknown case 'nope'; available: discretisation"):
         cases.get("nope")
+
+
+@pytest.mark.parametrize(
+    "case", ["disk_dissolution", "pressure_solution_multigrain", "discretisation"]
+)
+def test_a_case_without_a_dissolvable_population_refuses_one(case):
+    """The cases that draw no dissolvable grains (or none of the sample's) say so in one line
+    that names the key, before any work is done."""
+    config = resolve(case, "quick", ["case_params.sample.dissolvable_fraction=0.1"])
+    with pytest.raises(ConfigError, match=r"^case_params\.sample\.dissolvable_fraction must be 0: "):
+        cases.get(case).build(config)

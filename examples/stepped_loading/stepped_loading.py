@@ -15,7 +15,6 @@ import numpy as np
 from pfdem import dem
 from pfdem.cases import iteration_progress, no_criterion, oedometer
 from pfdem.config import Config, SampleParams, param, section
-from pfdem.dem import sample
 from pfdem.dem.walls import box
 from pfdem.state import Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
@@ -52,13 +51,9 @@ def _state(iteration: int, stage: dem.Stage, height: float, built: bool = True) 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
     """Generate and load the disks (no dissolvable ones), relax with friction."""
     with clock("dem"):
-        made = sample.generate(
-            config.material, config.dem, np.random.default_rng([config.run.seed, 0]),
-            config.case_params.sample, discretise=False,
-        )  # fmt: skip
-        stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+        stage, built = oedometer.relaxed_sample(config, config.case_params.sample)
     _, _, y0, y1 = box(stage.walls)
-    return _state(0, stage, float(y1 - y0), made.converged)
+    return _state(0, stage, float(y1 - y0), built)
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:

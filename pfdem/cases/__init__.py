@@ -1,4 +1,5 @@
-"""The registry of cases. A case is data plus a few functions; it contains no solver code.
+"""The registry of cases, and the small pieces they share. A case is data plus a few
+functions; it contains no solver code.
 
 A case is a module that provides what :class:`Case` lists: its parameters, its checkpointed
 state, how to build the sample, the choice of coupling strategy in ``step``, a stop criterion
@@ -17,7 +18,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from pfdem.config import Config, ConfigError
+from pfdem.config import Config, ConfigError, param
 from pfdem.timing import Clock
 
 BUILT_IN: dict[str, str] = {
@@ -89,6 +90,13 @@ def no_criterion(state: Any, config: Config) -> bool:
 def iteration_progress(state: Any, config: Config) -> float:
     """The ``progress`` of a case that runs for ``run.max_iterations``."""
     return min(1.0, state.iteration / config.run.max_iterations)
+
+
+def width_length_param():
+    """The ``width_length`` parameter of a case that records sphericities."""
+    return param("feret", "-", "length and width of the width-to-length sphericity: maximum "
+                 "Feret length and the extent across it (the original code) or the "
+                 "minimum-area bounding rectangle")  # fmt: skip
 
 
 def available() -> dict[str, str]:

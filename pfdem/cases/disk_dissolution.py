@@ -30,7 +30,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.cases import oedometer
-from pfdem.config import Config, ConfigError, SampleParams, param
+from pfdem.config import Config, SampleParams, param
 from pfdem.dem.walls import box
 from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
@@ -86,12 +86,8 @@ class State:
 def build(config: Config, clock: Clock = UNTIMED) -> State:
     """Generate and load the disks, draw the dissolvable ones, relax with friction."""
     p = config.case_params
-    oedometer.check_sample(p.sample)
-    if p.sample.dissolvable_fraction != 0.0:
-        raise ConfigError(
-            "case_params.sample.dissolvable_fraction must be 0: this case draws its dissolvable "
-            "disks among the sample's, by number (case_params.dissolvable_fraction)"
-        )
+    oedometer.check_sample(p.sample, "this case draws its dissolvable disks among the "
+                           "sample's, by number (case_params.dissolvable_fraction)")  # fmt: skip
     rng = np.random.default_rng([config.run.seed, 0])
     with clock("dem"):
         made = oedometer.build_sample(config, p.sample, rng, discretise=False)
@@ -143,17 +139,7 @@ def _dissolved(state: State) -> float:
     return 1.0 - float((state.grains.radius[diss] ** 2).sum()) / a0 if a0 > 0 else 0.0
 
 
-def _reached(state: State, config: Config) -> float:
-    """The dissolved fraction, or in the control the scheduled one."""
-    return _dissolved(state) if config.case_params.dissolve else state.scheduled
-
-
-def done(state: State, config: Config) -> bool:
-    return _reached(state, config) >= config.case_params.target_dissolved
-
-
-def progress(state: State, config: Config) -> float:
-    return min(1.0, _reached(state, config) / config.case_params.target_dissolved)
+done, progress = oedometer.until_dissolved(_dissolved)
 
 
 def record(state: State) -> dict[str, float]:

@@ -1,5 +1,6 @@
-"""What every oedometer case records: the measured observables, the report of the last
-relaxation and the snapshot of a state.
+"""What every oedometer case shares: its sample section, the built and relaxed sample, the
+measured observables, the report of the last relaxation, the snapshot of a state and the stop
+criterion of a dissolution run.
 
 Shared by the DEM-only and the PFDEM oedometer cases so that their run files hold the same
 variables under the same names (:mod:`pfdem.io.schema`).
@@ -7,7 +8,9 @@ variables under the same names (:mod:`pfdem.io.schema`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -39,8 +42,23 @@ def build_sample(
                            n_vertices=n_vertices)  # fmt: skip
 
 
-def check_sample(p: SampleParams) -> None:
-    """One-line errors for a sample whose size classes and fractions do not pair up."""
+def relaxed_sample(
+    config: Config, params: SampleParams, n_vertices: int | None = None
+) -> tuple[dem.Stage, bool]:
+    """The loaded sample of ``params`` (disks, or ``n_vertices``-gons), drawn from the run's
+    generator of iteration 0 and relaxed with friction; and whether the sample's loadings
+    converged."""
+    rng = np.random.default_rng([config.run.seed, 0])
+    shape = {} if n_vertices is None else {"n_vertices": n_vertices}
+    made = build_sample(config, params, rng, discretise=n_vertices is not None, **shape)
+    stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+    return stage, made.converged
+
+
+def check_sample(p: SampleParams, no_dissolvable: str | None = None) -> None:
+    """One-line errors for a sample whose size classes and fractions do not pair up, or that
+    has a dissolvable population where the case says why it must have none
+    (``no_dissolvable``)."""
     psds = (("radii", p.radii, p.fractions),
             ("dissolvable sizes", p.dissolvable_sizes, p.dissolvable_fractions))  # fmt: skip
     for name, sizes, fractions in psds:
@@ -49,6 +67,8 @@ def check_sample(p: SampleParams) -> None:
                 f"case_params.sample: the {name} and their fractions need the same length "
                 f"({len(sizes)} and {len(fractions)})"
             )
+    if no_dissolvable and p.dissolvable_fraction != 0.0:
+        raise ConfigError(f"case_params.sample.dissolvable_fraction must be 0: {no_dissolvable}")
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,6 +125,25 @@ def scheduled_fraction(initial: np.ndarray, now: np.ndarray) -> float:
     no-dissolution controls share it, so the two are compared iteration by iteration."""
     total = float((initial**2).sum())
     return 1.0 - float((now**2).sum()) / total if total > 0 else 0.0
+
+
+def until_dissolved(
+    dissolved: Callable[[Any], float],
+) -> tuple[Callable[[Any, Config], bool], Callable[[Any, Config], float]]:
+    """``done`` and ``progress`` of a dissolution run: it stops once the fraction
+    ``dissolved(state)`` reaches ``case_params.target_dissolved``, or in the no-dissolution
+    control (``case_params.dissolve`` false) once the state's scheduled fraction f_s does."""
+
+    def reached(state: Any, config: Config) -> float:
+        return dissolved(state) if config.case_params.dissolve else state.scheduled
+
+    def done(state: Any, config: Config) -> bool:
+        return reached(state, config) >= config.case_params.target_dissolved
+
+    def progress(state: Any, config: Config) -> float:
+        return min(1.0, reached(state, config) / config.case_params.target_dissolved)
+
+    return done, progress
 
 
 def snapshot(iteration: int, grains: Grains, walls: Walls, contacts: Contacts) -> dict:

@@ -5,25 +5,20 @@ Sample (paper Table 1): undissolvable disks and a population of dissolvable disk
 loaded, discretised into polygons (squares replace their circumscribed disks) and loaded
 again; the top wall holds the line force 4·Y·R̄/2000 N/m.
 
-One PFDEM iteration, as in the paper:
-
-1. every dissolvable grain's η is rebuilt from its polygon on the shared grain patch,
-2. the phase field (acid tilt, no solute: it is evacuated) runs for the interval that lowers
-   each equivalent radius by ``size_step``·R̄_d,0 (:mod:`pfdem.coupling.acid`),
-3. the new polygons follow the η = ½ fronts (each polygon moved onto its grain's new front
-   edge by edge, so a square's corners survive; ``extraction: contour`` resamples the contour
-   instead, which rounds them); mass = σ·A with σ fixed per grain, inertia σ·J, the centroid
-   shift carried to the world frame; grains below ``min_size`` of their initial equivalent
-   radius are removed (recorded),
-4. the DEM relaxes the oedometer to equilibrium, and the observables are measured.
-
+One PFDEM iteration (:func:`pfdem.coupling.acid.iterate`, as in the paper): every
+dissolvable grain's η is rebuilt from its polygon on the shared grain patch; the phase field
+(acid tilt, no solute: it is evacuated) runs for the interval that lowers each equivalent
+radius by ``size_step``·R̄_d,0; the new polygons follow the η = ½ fronts (edge by edge, so a
+square's corners survive; ``extraction: contour`` resamples the contour instead, which rounds
+them), σ kept; grains below ``min_size`` of their initial equivalent radius are removed
+(recorded); the DEM relaxes the oedometer to equilibrium, and the observables are measured.
 Why the default acid energy keeps squares square: ``docs/case_notes/oedometer_acid.rst``
 (shown with the case in the documentation).
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
-``dissolve: false`` is the no-dissolution control: steps 1–3 are skipped (no material
-removed), the relaxations run as in a dissolution run, and the run stops when the schedule
-would have dissolved ``target_dissolved``. Both record the scheduled fraction f_s, so the
+``dissolve: false`` is the no-dissolution control: nothing is dissolved or removed, the
+relaxations run as in a dissolution run, and the run stops when the schedule would have
+dissolved ``target_dissolved``. Both record the scheduled fraction f_s, so the
 control is a curve beside the dissolution run, iteration by iteration.
 
 =========  ==================================================================
@@ -60,14 +55,11 @@ from pfdem.timing import UNTIMED, Clock
 class Params:
     """Sample, acid dissolution and stop criterion of the acid oedometer (paper Table 1)."""
 
-    sample: SampleParams = oedometer.sample_section(
-        dissolvable_fraction=0.15, dissolvable_shape="square"
-    )
+    sample: SampleParams = oedometer.sample_section(dissolvable_fraction=0.15,
+                                                    dissolvable_shape="square")  # fmt: skip
     vertices: int = param(80, "1", "vertices per grain outline (a multiple of 4)", ge=8)
-    size_step: float = param(
-        0.005, "1", "equivalent radius dissolved per iteration / R̄_d,0 (paper: 0.5 %)", gt=0.0,
-        lt=0.5,
-    )
+    size_step: float = param(0.005, "1", "equivalent radius dissolved per iteration / R̄_d,0 "
+                             "(paper: 0.5 %)", gt=0.0, lt=0.5)  # fmt: skip
     tilt_fraction: float = param(
         96.0, "1", "acid energy e / (16h/3), the limit of a stable grain interior (96: the "
         "original code's e = 32·16h, where squares erode as squares; below 1 curvature rounds "
@@ -78,18 +70,13 @@ class Params:
         "(keeps corners), or the resampled contour (rounds them a little every iteration)"
     )
     rebuild: Literal["signed_distance", "radial"] = param(
-        "signed_distance", "-", "η rebuild profile: true distance, or the paper's radial one"
-    )
-    min_size: float = param(
-        0.2, "1", "remove a grain below this fraction of its initial equivalent radius", gt=0.0,
-        lt=1.0,
-    )
-    target_dissolved: float = param(
-        0.6, "1", "stop at this dissolved fraction of the dissolvable surface", gt=0.0, lt=1.0
-    )
-    dissolve: bool = param(
-        True, "-", "false: the no-dissolution control (same iterations, no material removed)"
-    )
+        "signed_distance", "-", "η rebuild profile: true distance, or the paper's radial one")
+    min_size: float = param(0.2, "1", "remove a grain below this fraction of its initial "
+                            "equivalent radius", gt=0.0, lt=1.0)  # fmt: skip
+    target_dissolved: float = param(0.6, "1", "stop at this dissolved fraction of the "
+                                    "dissolvable surface", gt=0.0, lt=1.0)  # fmt: skip
+    dissolve: bool = param(True, "-", "false: the no-dissolution control (same iterations, no "
+                           "material removed)")  # fmt: skip
 
 
 PROFILES = {
@@ -140,11 +127,8 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
                           "dissolves the dissolvable grains")  # fmt: skip
     if p.sample.dissolvable_shape == "square" and p.vertices % 4:
         raise ConfigError(f"case_params.vertices = {p.vertices}: squares need a multiple of 4")
-    rng = np.random.default_rng([config.run.seed, 0])
     with clock("dem"):
-        made = oedometer.build_sample(config, p.sample, rng, discretise=True,
-                                      n_vertices=p.vertices)  # fmt: skip
-        stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+        stage, built = oedometer.relaxed_sample(config, p.sample, p.vertices)
     g = stage.grains
     diss = g.kind == DISSOLVABLE
     if not diss.any():
@@ -157,7 +141,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         initial_area=initial_area, dissolvable_ids=g.ident[diss],
         patch_radius=float(polygon.lengths(g.shape[diss]).max()),
         reference_height=float(y1 - y0), gain=1.0, size_reduction=0.0, removed=0,
-        lost_area=0.0, relaxation=oedometer.Relaxation.of(stage, made.converged),
+        lost_area=0.0, relaxation=oedometer.Relaxation.of(stage, built),
     )  # fmt: skip
 
 
@@ -225,17 +209,7 @@ def _dissolved(state: State) -> float:
     return lost / a0 if a0 > 0 else 0.0
 
 
-def _reached(state: State, config: Config) -> float:
-    """The dissolved fraction, or in the control the scheduled one."""
-    return _dissolved(state) if config.case_params.dissolve else state.scheduled
-
-
-def done(state: State, config: Config) -> bool:
-    return _reached(state, config) >= config.case_params.target_dissolved
-
-
-def progress(state: State, config: Config) -> float:
-    return min(1.0, _reached(state, config) / config.case_params.target_dissolved)
+done, progress = oedometer.until_dissolved(_dissolved)
 
 
 def record(state: State) -> dict[str, float]:

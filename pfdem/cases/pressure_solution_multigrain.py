@@ -1,31 +1,24 @@
 """Pressure solution in a 30-grain oedometer under a constant top force (paper §4, Table 3).
 
-Sample: disks of the PSD 420/385/315/280 µm (number fractions 1/6, 1/3, 1/3, 1/6, R̄ = 350
-µm) in a box of width W = 2R̄√(0.6·N), generated and loaded as in the acid case
-(:func:`pfdem.dem.sample.generate`), turned into 80-gons, then relaxed with friction. The top
-wall holds the line force ``line_force_factor``·Y·R̄ N/m: the paper's table gives 4·Y·R̄/1000
-(factor 0.004, the default); the original code applied 2·Y·R̄/100 (0.02, five times more:
-δ ∝ F^{2/3}, mean overlaps about 16 % of R̄ instead of 5–6 %). All grains take part in pressure
+Sample: disks of the paper's PSD (R̄ = 350 µm) in a box of width W = 2R̄√(0.6·N), generated
+and loaded as in the acid case (:func:`pfdem.dem.sample.generate`), turned into 80-gons, then
+relaxed with friction under the top line force ``line_force_factor``·Y·R̄ N/m (Table 3's
+4·Y·R̄/1000; the original code applied five times more). Every grain takes part in pressure
 solution (kind DISSOLVABLE). The phase-field mesh is the box ± ``mesh_margin``·R̄, fixed for
 the run.
 
 One iteration is :func:`pfdem.coupling.pressure_solution.iterate` (its module docstring
-lists the stages) with the DEM as mechanics: ``pf_steps`` phase-field steps (Table 3: 8 of
-dt₀ = 0.01 s, the levels control halving dt₀ as the mean |E_d| on contact nodes crosses
-0.07/0.15/0.25, the original's values); the η = ½ outlines become the grains' polygons, at
-rest; the DEM relaxes to equilibrium under the force-controlled top wall; the fields follow
-the grains' rigid motions, the grains are coloured again, and the κ_c map, the solute moved
-out and the E_mec of every grain–grain contact (U = (2/5)·k·δ^{5/2}, k = 4/3·Y*·√R*; the
-walls carry none, as in the paper) make the sources of the next interval.
+lists the stages, each of which conserves Σ∫η + ∫c; ``mass_total`` records it) with the DEM
+as mechanics: ``pf_steps`` phase-field steps (Table 3: 8 of dt₀ = 0.01 s, the levels control
+halving dt₀ as the mean |E_d| on contact nodes crosses 0.07/0.15/0.25, the original's
+values), then the DEM relaxes the new polygons to equilibrium under the force-controlled top
+wall. E_mec comes from every grain–grain contact (U = (2/5)·k·δ^{5/2}, k = 4/3·Y*·√R*; the
+walls carry none, as in the paper). So a record holds one instant: the time after the
+interval, the strain, stresses and compacities of the equilibrium that followed it, the
+sphericities of its outlines.
 
-So a record holds one instant: the time after the interval, the strain, stresses and
-compacities of the equilibrium that followed it, the sphericities of its outlines.
-
-Every stage conserves Σ∫η + ∫c to round-off (phase-field step; follow's interface
-correction; split/merge are a partition and a sum; move-out moves amounts), so the total is
-conserved by the whole iteration; ``mass_total`` records it.
-
-Overlaps the phase field makes, the calibration of α and how Table 3 maps to SI:
+The load of the original code, the overlaps the phase field makes, the calibration of α and
+how Table 3 maps to SI:
 ``docs/case_notes/pressure_solution_multigrain.rst`` (shown with the case in the
 documentation).
 
@@ -48,13 +41,12 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pfdem import dem
-from pfdem.cases import iteration_progress, no_criterion, oedometer
-from pfdem.config import Config, ConfigError, SampleParams, param
-from pfdem.coupling import energy, pressure
+from pfdem.cases import iteration_progress, no_criterion, oedometer, width_length_param
+from pfdem.config import Config, SampleParams, param
 from pfdem.coupling import pressure_solution as ps
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices
+from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices, sphericity_record
 from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
 
@@ -77,6 +69,7 @@ PROFILES = {
     "paper": {},
 }
 
+
 @dataclass(frozen=True, slots=True)
 class Params:
     """Sample, load, coupling and calibration of the multigrain pressure solution (Table 3)."""
@@ -90,25 +83,17 @@ class Params:
     )
     pf_steps: int = param(8, "1", "phase-field steps per iteration (Table 3: 8)", ge=1)
     dilation: float = param(
-        48e-6,
-        "m",
-        "side of the square κ_c structuring element (the original's 3 × 3 nodes at 24 µm)",
-        ge=0.0,
-    )
+        48e-6, "m", "side of the square κ_c structuring element (the original's 3 × 3 nodes "
+        "at 24 µm)", ge=0.0,
+    )  # fmt: skip
     colouring_margin: float = param(
-        0.5,
-        "1",
-        "extra clearance / R̄ between the reaches of grains that may share a phase variable",
-        gt=0.0,
-    )
+        0.5, "1", "extra clearance / R̄ between the reaches of grains that may share a phase "
+        "variable", gt=0.0,
+    )  # fmt: skip
     calibration_level: float = param(
         0.06, "J/m^3", "peak E_mec of the calibration contact, which fixes α (Table 3)", gt=0.0
     )
-    width_length: WidthLength = param(
-        "feret", "-",
-        "length and width of the width-to-length sphericity: maximum Feret length and the "
-        "extent across it (the original code) or the minimum-area bounding rectangle",
-    )  # fmt: skip
+    width_length: WidthLength = width_length_param()
 
 
 @dataclass(frozen=True, slots=True)
@@ -144,30 +129,7 @@ def _mean_radius(p: Params) -> float:
 def _check(config: Config) -> None:
     p = config.case_params
     ps.check_mode(config, "pressure_solution_multigrain")
-    oedometer.check_sample(p.sample)
-    if p.sample.dissolvable_fraction != 0.0:
-        raise ConfigError("case_params.sample.dissolvable_fraction must be 0: every grain of "
-                          "this case takes part in pressure solution")  # fmt: skip
-
-
-def _calibrate(config: Config, m: ps.Mesh) -> tuple[float, float]:
-    """(α, δ_cal): the calibration pair of mean disks on the run's mesh (module docstring)."""
-    p, material = config.case_params, config.material
-    r = _mean_radius(p)
-    force = p.sample.line_force_factor * material.young_modulus * r * 2.0 * r
-    delta = pressure.calibration_overlap(material, r, force)
-    ctx = m.ctx
-    centre = np.array([0.5 * (ctx.xs[0] + ctx.xs[-1]), 0.5 * (ctx.ys[0] + ctx.ys[-1])])
-    half = r - 0.5 * delta
-    if 2 * (half + r + m.width) > ctx.ys[-1] - ctx.ys[0] or 2 * r > ctx.xs[-1] - ctx.xs[0]:
-        raise ConfigError(
-            "the calibration pair of two mean grains does not fit in the mesh of this sample; "
-            "use more case_params.sample.grains"
-        )
-    centres = centre + np.array([[0.0, -half], [0.0, half]])
-    eta = ps.rebuild(m, polygon.disk(np.full(2, r), p.vertices) + centres[:, None, :])
-    u = float(energy.elastic_energy(pressure.hertz_stiffness(material, r, r), delta))
-    return energy.calibrate(eta[0], eta[1], u, ctx.mass, level=p.calibration_level), delta
+    oedometer.check_sample(p.sample, "every grain of this case takes part in pressure solution")
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
@@ -176,11 +138,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     _check(config)
     p = config.case_params
     with clock("dem"):
-        made = oedometer.build_sample(
-            config, p.sample, np.random.default_rng([config.run.seed, 0]), discretise=True,
-            n_vertices=p.vertices,
-        )  # fmt: skip
-        stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+        stage, built = oedometer.relaxed_sample(config, p.sample, p.vertices)
     g = stage.grains
     grains = replace(
         g, kind=np.full(g.count, DISSOLVABLE), velocity=np.zeros_like(g.velocity),
@@ -192,18 +150,21 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     with clock("coupling"):
         m = ps.mesh(tuple(extent.tolist()), config.phasefield, (p.dilation, p.dilation))
         outlines = dem.world_vertices(grains)
-        alpha, delta = _calibrate(config, m)
+        r = _mean_radius(p)
+        force = p.sample.line_force_factor * config.material.young_modulus * r * 2.0 * r
+        cal = ps.pressed_calibration(m, config.material, r, force, p.vertices,
+                                     p.calibration_level)  # fmt: skip
         pairs = ps.contact_energies(grains, stage.contacts, config.material)
         colouring = ps.colour(m, grains, p.colouring_margin * _mean_radius(p))
         sources = ps.sources(
-            m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, alpha,
+            m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
             config.phasefield,
         )  # fmt: skip
     return State(
         iteration=0, time=0.0, grains=grains, walls=stage.walls, contacts=stage.contacts,
-        sources=sources, extent=extent, alpha=alpha, calibration_overlap=delta,
+        sources=sources, extent=extent, alpha=cal.alpha, calibration_overlap=cal.overlap,
         reference_height=y1 - y0, sphericity=sphericity_indices(outlines, p.width_length),
-        balance=ps.balance(m, sources), relaxation=oedometer.Relaxation.of(stage, made.converged),
+        balance=ps.balance(m, sources), relaxation=oedometer.Relaxation.of(stage, built),
     )  # fmt: skip
 
 
@@ -242,8 +203,7 @@ def record(state: State) -> dict[str, float]:
         **state.balance.record(),
         "phase_variables": len(state.sources.fields.eta),
         **state.relaxation.record(),
-        **dict(zip((f"mean_sphericity_{k}" for k in INDICES), mean.tolist(),
-                    strict=True)),
+        **sphericity_record("mean_sphericity_", mean),
     }
 
 

@@ -1,30 +1,19 @@
 """Pressure solution between two equal disks held at a constant overlap (paper §4, Table 2).
 
 Two grains of radius R sit one above the other on the line x = 0, their outlines overlapping
-by δ (10 % of R). The DEM is replaced by the analytic contact ("analytic DEM"): after each
-phase-field interval the η = ½ outlines are extracted, the overlap along the line of centres
-is measured, and both grains are translated towards each other by half the lost overlap, so
-the contact is held at the imposed δ. The grains' fields follow the translation
-(:func:`pfdem.coupling.dem_to_pf.follow`, ∫η restored), and solute left on nodes that can no
-longer host it is moved out (:func:`pfdem.coupling.solute.move_out`, ∫c conserved), so
-Σ∫η + ∫c is conserved to round-off over the whole run. The original code that made the
-paper's §4 figures ran with χ = 0.2 (Table 2 says 0.5), ``separation`` on and no solute
-move-out in this case (``move_out: false``; it moved solute only in the multigrain case).
+by δ (10 % of R). One iteration is :func:`pfdem.coupling.pressure_solution.iterate` with the
+DEM replaced by the analytic contact (:func:`~pfdem.coupling.pressure_solution.held_contact`,
+"analytic DEM"): after ``pf_steps`` phase-field steps (the levels control picks dt₀/2^k from
+the mean |E_d| on contact nodes, paper thresholds 0.025/0.05/0.075) the overlap δ_m of the
+η = ½ outlines is measured along the line of centres, and each grain moves by ±(δ − δ_m)/2
+along it (only when δ_m < δ unless ``separation``), its η with it (∫η restored); the solute
+left on nodes the grains now cover is moved out (unless ``move_out`` is false, ∫c conserved),
+so Σ∫η + ∫c is conserved to round-off over the whole run.
 
-One iteration, from the state left by the previous one:
-
-1. phase-field interval: ``pf_steps`` steps with the sources of the state (E_mec map, κ_c map
-   of the current fields; the levels control picks dt₀/2^k from the mean |E_d| on contact
-   nodes, paper thresholds 0.025/0.05/0.075);
-2. extract both η = ½ outlines, measure their overlap δ_m along the line of centres;
-3. move each grain by ±(δ − δ_m)/2 along the line of centres (only when δ_m < δ unless
-   ``separation``), its η with it; move solute out of the nodes the grains now cover
-   (unless ``move_out`` is false);
-4. new κ_c map (appendix E) and E_mec map for the next interval; measures for the record.
-
-The calibration of α, why the grains only approach by default, the creep exponent to expect
-and how Table 2 maps to SI: ``docs/case_notes/pressure_solution_two_grains.rst`` (shown with
-the case in the documentation).
+How the original code ran this case, the calibration of α, why the grains only approach by
+default, the creep exponent to expect and how Table 2 maps to SI:
+``docs/case_notes/pressure_solution_two_grains.rst`` (shown with the case in the
+documentation).
 
 ======  ==============================================================
 symbol  meaning
@@ -32,8 +21,7 @@ symbol  meaning
 R       initial grain radius, m
 δ       imposed overlap of the outlines along the line of centres, m
 δ_m     measured overlap after the phase-field interval, m
-d       centre distance, m;  u  unit vector from grain 0 to grain 1
-k       Hertz stiffness, N/m^{3/2};  U  elastic energy (2/5)kδ^{5/2}, J
+U       elastic energy (2/5)kδ^{5/2} of the contact (Hertz stiffness k), J
 α       E_mec normalisation (calibrated at build)
 c       solute concentration, 1
 ======  ==============================================================
@@ -46,12 +34,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from pfdem import dem
-from pfdem.cases import iteration_progress, no_criterion
+from pfdem.cases import iteration_progress, no_criterion, width_length_param
 from pfdem.config import Config, ConfigError, param
-from pfdem.coupling import energy, pressure
 from pfdem.coupling import pressure_solution as ps
 from pfdem.geometry import polygon
-from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices
+from pfdem.geometry.sphericity import WidthLength, sphericity_indices, sphericity_record
 from pfdem.state import DISSOLVABLE, Grains
 from pfdem.timing import UNTIMED, Clock
 
@@ -78,40 +65,29 @@ class Params:
     """Two equal disks at a held overlap (paper §4, Table 2)."""
 
     radius: float = param(100e-6, "m", "initial radius R of both grains", gt=0.0)
-    overlap: float = param(
-        0.1, "1", "imposed overlap δ along the line of centres / R", gt=0.0, lt=1.0
-    )
+    overlap: float = param(0.1, "1", "imposed overlap δ along the line of centres / R",
+                           gt=0.0, lt=1.0)  # fmt: skip
     domain: tuple[float, float] = param(
-        (1.3, 2.1),
-        "1",
-        "half-sizes of the mesh rectangle / R: across (x) and along (y) the line of centres",
-        gt=0.0,
-    )
+        (1.3, 2.1), "1", "half-sizes of the mesh rectangle / R: across (x) and along (y) the "
+        "line of centres", gt=0.0,
+    )  # fmt: skip
     vertices: int = param(80, "1", "vertices of each grain outline", ge=8)
     pf_steps: int = param(6, "1", "phase-field steps per iteration (Table 2: 6)", ge=1)
     dilation: tuple[float, float] = param(
-        (24e-6, 12e-6),
-        "m",
-        "extent of the κ_c structuring element along and across the contact plane "
-        "(the original's 10 × 6 nodes)",
-        ge=0.0,
-    )
+        (24e-6, 12e-6), "m", "extent of the κ_c structuring element along and across the "
+        "contact plane (the original's 10 × 6 nodes)", ge=0.0,
+    )  # fmt: skip
     separation: bool = param(
-        False,
-        "-",
-        "also move the grains apart when the measured overlap exceeds δ (the original code)",
-    )
+        False, "-", "also move the grains apart when the measured overlap exceeds δ (the "
+        "original code)",
+    )  # fmt: skip
     calibration_level: float = param(
         0.2, "J/m^3", "peak E_mec of the initial contact, which fixes α (stability level)", gt=0.0
     )
     move_out: bool = param(
         True, "-", "move the solute out of nodes the grains come to cover (false: the original)"
     )
-    width_length: WidthLength = param(
-        "feret", "-",
-        "length and width of the width-to-length sphericity: maximum Feret length and the "
-        "extent across it (the original code) or the minimum-area bounding rectangle",
-    )  # fmt: skip
+    width_length: WidthLength = width_length_param()
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,7 +99,7 @@ class Measures:
     contact_area: float  # m, chord between the outline crossings
     energy_mechanical_centre: float  # J/m³
     energy_chemical_centre: float  # J/m³
-    sphericity: np.ndarray  # (5,) grain 0, indices in INDICES order
+    sphericity: np.ndarray  # (5,) 1, grain 0, indices in sphericity.INDICES order
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,28 +154,24 @@ def _measures(m: ps.Mesh, config: Config, sources: ps.Sources, outlines: np.ndar
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
-    """Two cosine-profile disks overlapping by δ on the line x = 0, no solute; α calibrated."""
+    """Two cosine-profile disks overlapping by δ on the line x = 0, no solute; α calibrated
+    on them."""
     p = config.case_params
     m = mesh(config)
     _check(config, m.width)
-    half_d = 0.5 * (2.0 - p.overlap) * p.radius
-    centres = np.array([[0.0, -half_d], [0.0, half_d]])
-    outlines = polygon.disk(np.full(2, p.radius), p.vertices) + centres[:, None, :]
-    sigma = 4.0 / 3.0 * config.material.density * p.radius
-    grains = dem.polygons(outlines, sigma, np.full(2, DISSOLVABLE))
     with clock("coupling"):
-        eta = ps.rebuild(m, outlines)
-        k = pressure.hertz_stiffness(config.material, p.radius, p.radius)
-        u_el = float(energy.elastic_energy(k, p.overlap * p.radius))
-        alpha = energy.calibrate(eta[0], eta[1], u_el, m.ctx.mass, level=p.calibration_level)
-        pairs = (np.array([0]), np.array([1]), np.array([u_el]))
+        cal = ps.calibration(m, config.material, p.radius, p.overlap * p.radius, np.zeros(2),
+                             p.vertices, p.calibration_level)  # fmt: skip
+        sigma = 4.0 / 3.0 * config.material.density * p.radius
+        grains = dem.polygons(cal.outlines, sigma, np.full(2, DISSOLVABLE))
+        pairs = (np.array([0]), np.array([1]), np.array([cal.energy]))
         sources = ps.sources(
-            m, eta, ps.colour(m, grains, None), np.zeros(m.ctx.n_nodes), pairs, alpha,
+            m, cal.eta, ps.colour(m, grains, None), np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
             config.phasefield, move_out=False,
         )  # fmt: skip
-    overlap, _ = ps.centre_line_overlap(outlines)
-    measures = _measures(m, config, sources, outlines, 0.0, overlap)
-    return State(0, p.radius, 0.0, 0.0, alpha, u_el, grains, sources, outlines,
+    overlap, _ = ps.centre_line_overlap(cal.outlines)
+    measures = _measures(m, config, sources, cal.outlines, 0.0, overlap)
+    return State(0, p.radius, 0.0, 0.0, cal.alpha, cal.energy, grains, sources, cal.outlines,
                  ps.balance(m, sources), measures)  # fmt: skip
 
 
@@ -239,8 +211,7 @@ def record(state: State) -> dict[str, float]:
         "energy_mechanical_centre": m.energy_mechanical_centre,
         "energy_chemical_centre": m.energy_chemical_centre,
         "energy_total_centre": m.energy_mechanical_centre - m.energy_chemical_centre,
-        **dict(zip((f"sphericity_{k}" for k in INDICES), m.sphericity.tolist(),
-                    strict=True)),
+        **sphericity_record("sphericity_", m.sphericity),
     }
 
 

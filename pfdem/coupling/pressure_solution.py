@@ -167,6 +167,50 @@ def rebuild(m: Mesh, outlines: np.ndarray) -> np.ndarray:
     return dem_to_pf.rebuild(outlines, m.ctx.x, m.width)
 
 
+@dataclass(frozen=True, slots=True)
+class Calibration:
+    """The reference contact that fixes α: two equal disks, one above the other."""
+
+    alpha: float  # E_mec normalisation
+    overlap: float  # m, δ
+    energy: float  # J, elastic energy U of the contact
+    outlines: np.ndarray  # (2, V, 2) m, lower disk first
+    eta: np.ndarray  # (2, N) their rebuilt fields
+
+
+def calibration(
+    m: Mesh, material: MaterialParams, radius: float, overlap: float, centre: np.ndarray,
+    vertices: int, level: float,
+) -> Calibration:  # fmt: skip
+    """Two ``vertices``-gons of ``radius`` m centred at ``centre`` (2,) m ± (R − δ/2) along
+    y, overlapping by δ = ``overlap`` m: their fields on ``m``, the Hertz energy U of the
+    contact and the α that gives it the peak E_mec ``level`` J/m³."""
+    half = radius - 0.5 * overlap
+    centres = np.asarray(centre, dtype=float) + np.array([[0.0, -half], [0.0, half]])
+    outlines = polygon.disk(np.full(2, radius), vertices) + centres[:, None, :]
+    eta = rebuild(m, outlines)
+    u = float(energy.elastic_energy(pressure.hertz_stiffness(material, radius, radius), overlap))
+    alpha = energy.calibrate(eta[0], eta[1], u, m.ctx.mass, level=level)
+    return Calibration(alpha, overlap, u, outlines, eta)
+
+
+def pressed_calibration(
+    m: Mesh, material: MaterialParams, radius: float, force: float, vertices: int, level: float
+) -> Calibration:
+    """The :func:`calibration` of two disks of ``radius`` m pressed together by ``force`` N
+    (δ = (F/k)^{2/3}), centred on the mesh; a one-line error if they do not fit in it."""
+    delta = pressure.calibration_overlap(material, radius, force)
+    xs, ys = m.ctx.xs, m.ctx.ys
+    height = 2 * (radius - 0.5 * delta + radius + m.width)
+    if height > ys[-1] - ys[0] or 2 * radius > xs[-1] - xs[0]:
+        raise ConfigError(
+            f"the calibration pair of two grains of radius {radius:.3g} m does not fit in the "
+            "phase-field mesh of this sample; use a larger sample"
+        )
+    centre = np.array([0.5 * (xs[0] + xs[-1]), 0.5 * (ys[0] + ys[-1])])
+    return calibration(m, material, radius, delta, centre, vertices, level)
+
+
 def colour(m: Mesh, grains: Grains, margin: float | None) -> Colouring:
     """Variables of ``grains`` on their positions: no two grains within reach (+ ``margin``
     m) share one (:func:`pfdem.coupling.dem_to_pf.assign_variables`); a variable per grain

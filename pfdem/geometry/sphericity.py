@@ -107,3 +107,9 @@ def sphericity_indices(vertices: np.ndarray, width_length: WidthLength = "feret"
     for one polygon (V, 2) m, (G, 5) for G polygons (G, V, 2) m."""
     s = sphericity(vertices, width_length=width_length)
     return np.stack([s.area, s.diameter, s.circle_ratio, s.perimeter, s.width_to_length], -1)
+
+
+def sphericity_record(prefix: str, indices: np.ndarray) -> dict[str, float]:
+    """``{prefix + index name: value}`` of five indices (5,) in :data:`INDICES` order, the
+    variables of a run file."""
+    return {f"{prefix}{k}": float(v) for k, v in zip(INDICES, indices, strict=True)}

@@ -13,6 +13,10 @@ loads it again for ``polygon_steps`` DEM steps under ``config.dem``, recording k
 kinetic energy every ``trace_every`` steps (one iteration per record): coarse outlines keep
 the sample agitated and k0 noisy.
 
+Each study is a module of this package (:mod:`~pfdem.cases.discretisation.overlap_study`,
+:mod:`~pfdem.cases.discretisation.sample_study`); this one holds the parameters, the state and
+which study an iteration runs.
+
 =========  ==================================================================
 symbol     meaning
 =========  ==================================================================
@@ -32,16 +36,13 @@ from typing import Literal
 
 import numpy as np
 
-from pfdem import dem
 from pfdem.cases import oedometer
+from pfdem.cases.discretisation import overlap_study, sample_study
+from pfdem.cases.discretisation.overlap_study import OverlapTest
+from pfdem.cases.discretisation.sample_study import Loading
 from pfdem.config import Config, ConfigError, SampleParams, param
-from pfdem.dem.walls import BOTTOM, box
-from pfdem.dem.walls import oedometer as oedometer_box
-from pfdem.geometry import polygon
-from pfdem.state import UNDISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
-
-SPACING = 5.0  # distance between neighbouring test set-ups / R: they never touch
 
 DEFAULTS = {"dem.contact_smoothing": 0.0, "dem.overlap_smoothing": 0.0}
 """Appendix A measures the plain common plane: both smoothing lengths (a pfdem addition)
@@ -90,36 +91,6 @@ class Params:
 
 
 @dataclass(frozen=True, slots=True)
-class OverlapTest:
-    """One (n, δ) test: the set-ups and the estimated overlaps of each rotation."""
-
-    n_vertices: int
-    overlap: float  # δ/R
-    grain_grain: np.ndarray  # (K,) m   δ̂ of each grain–grain pair (0: not detected)
-    grain_wall: np.ndarray  # (K,) m    δ̂ of each grain–wall set-up
-    grains: Grains  # the 3K test grains (pair grains first, then the wall grains)
-    walls: Walls
-
-
-@dataclass(frozen=True, slots=True)
-class Loading:
-    """The loading of the n-gon sample in progress, and the disk sample it started from."""
-
-    n_vertices: int
-    grains: Grains
-    walls: Walls
-    contacts: Contacts
-    disks: Grains  # loaded disk sample
-    disk_walls: Walls
-    reference_height: float  # m, height of the loaded disk sample
-    steps: int  # DEM steps since the start of this n-gon loading
-    dt: float  # s
-    kinetic: float  # J
-    elastic: float  # J
-    converged: bool
-
-
-@dataclass(frozen=True, slots=True)
 class State:
     """Checkpointed state: one of the two studies is set."""
 
@@ -134,9 +105,7 @@ def _radius(p: Params) -> float:
 
 
 def _check(p: Params) -> None:
-    oedometer.check_sample(p.sample)
-    if p.sample.dissolvable_fraction != 0.0:
-        raise ConfigError("case_params.sample.dissolvable_fraction must be 0 in this study")
+    oedometer.check_sample(p.sample, "the study loads one kind of grain")
     vertices = p.overlap_vertices if p.study == "overlap" else p.sample_vertices
     if not vertices:
         raise ConfigError(f"case_params.{p.study}_vertices is empty")
@@ -144,66 +113,13 @@ def _check(p: Params) -> None:
         raise ConfigError("case_params.overlaps is empty")
 
 
-def overlap_test(
-    n_vertices: int, overlap: float, radius: float, rng: np.random.Generator, rotations: int
-) -> OverlapTest:
-    """Estimate δ = ``overlap``·``radius`` (m) on ``rotations`` randomly rotated n-gon set-ups.
-
-    Pair k: grains 2k, 2k+1 at x_k ∓ (R − δ/2), y = SPACING·R; wall set-up k: grain 2K + k
-    at (x_k, R − δ) above the bottom wall y = 0; x_k = SPACING·R·k.
-    """
-    k = rotations
-    r, delta = radius, overlap * radius
-    x = SPACING * r * np.arange(k)
-    half = r - 0.5 * delta
-    centres = np.concatenate([
-        np.stack([np.stack([x - half, x + half], axis=1).ravel(), np.full(2 * k, SPACING * r)], 1),
-        np.stack([x, np.full(k, r - delta)], axis=1),
-    ])  # fmt: skip
-    phase = rng.uniform(0.0, 2 * np.pi / n_vertices, 3 * k)
-    outline = polygon.disk(np.full(3 * k, r), n_vertices, phase) + centres[:, None, :]
-    grains = dem.polygons(outline, np.ones(3 * k), np.full(3 * k, UNDISSOLVABLE))
-    walls = oedometer_box(-SPACING * r, x[-1] + SPACING * r, 0.0, 2 * SPACING * r, 0.0)
-    i, j, d = dem.overlaps(grains, walls)
-    pair = np.zeros(k)
-    pair_hit = (j == i + 1) & (i < 2 * k) & (i % 2 == 0)
-    pair[i[pair_hit] // 2] = d[pair_hit]
-    wall = np.zeros(k)
-    wall_hit = (i >= 2 * k) & (j == -1 - BOTTOM)
-    wall[i[wall_hit] - 2 * k] = d[wall_hit]
-    return OverlapTest(n_vertices, float(overlap), pair, wall, grains, walls)
-
-
 def _overlap_state(iteration: int, config: Config) -> State:
     p = config.case_params
     n, delta = divmod(iteration, len(p.overlaps))
     rng = np.random.default_rng([config.run.seed, iteration])
-    test = overlap_test(p.overlap_vertices[n], p.overlaps[delta], _radius(p), rng, p.rotations)
+    test = overlap_study.overlap_test(p.overlap_vertices[n], p.overlaps[delta], _radius(p), rng,
+                                      p.rotations)  # fmt: skip
     return State(iteration, max(p.overlap_vertices), test, None)
-
-
-def _discretised(loading: Loading, n_vertices: int, rng: np.random.Generator) -> Loading:
-    """The loaded disks as inscribed n-gons with random phases, at rest, without contacts."""
-    disks = loading.disks
-    phase = rng.uniform(0.0, 2 * np.pi / n_vertices, disks.count)
-    outline = polygon.disk(disks.radius, n_vertices, phase) + disks.position[:, None, :]
-    grains = dem.polygons(outline, disks.density, disks.kind, disks.ident)
-    return dataclasses.replace(
-        loading, n_vertices=n_vertices, grains=grains, walls=loading.disk_walls,
-        contacts=Contacts.empty(), steps=0,
-    )  # fmt: skip
-
-
-def _advance(loading: Loading, config: Config) -> Loading:
-    stage = dem.run(
-        loading.grains, loading.walls, loading.contacts, config.material, config.dem,
-        config.case_params.trace_every,
-    )  # fmt: skip
-    return dataclasses.replace(
-        loading, grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
-        steps=loading.steps + stage.steps, dt=stage.dt, kinetic=float(stage.trace.kinetic[-1]),
-        elastic=float(stage.trace.elastic[-1]), converged=stage.converged,
-    )  # fmt: skip
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
@@ -215,13 +131,10 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         if p.study == "overlap":
             return _overlap_state(0, config)
         rng = np.random.default_rng([config.run.seed, 0])
-        made = oedometer.build_sample(config, p.sample, rng, discretise=False)
-        y0, y1 = box(made.walls)[2:]
-        start = Loading(
-            0, made.grains, made.walls, made.contacts, made.grains, made.walls, y1 - y0,
-            0, 0.0, 0.0, 0.0, False,
-        )  # fmt: skip
-        loading = _advance(_discretised(start, p.sample_vertices[0], rng), config)
+        disks = sample_study.loaded_disks(config, rng)
+        loading = sample_study.advance(
+            sample_study.discretised(disks, p.sample_vertices[0], rng), config
+        )
     return State(0, max(p.sample_vertices), None, loading)
 
 
@@ -241,8 +154,8 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         n, chunk = divmod(it, _records_per_loading(p))
         if chunk == 0:
             rng = np.random.default_rng([config.run.seed, it])
-            loading = _discretised(loading, p.sample_vertices[n], rng)
-        loading = _advance(loading, config)
+            loading = sample_study.discretised(loading, p.sample_vertices[n], rng)
+        loading = sample_study.advance(loading, config)
     return dataclasses.replace(state, iteration=it, loading=loading)
 
 
@@ -260,39 +173,12 @@ def progress(state: State, config: Config) -> float:
     return min(1.0, (state.iteration + 1) / _iterations(config.case_params))
 
 
-def _quartiles(values: np.ndarray) -> tuple[float, float, float]:
-    q1, q2, q3 = np.quantile(values, [0.25, 0.5, 0.75])
-    return float(q1), float(q2), float(q3)
-
-
 def record(state: State) -> dict[str, float]:
     """Overlap study: quartiles of e and the undetected fraction for both contact types.
     Sample study: the oedometer observables, E_k and E_el of the loading."""
     if state.overlap is not None:
-        t = state.overlap
-        delta = t.overlap * float(t.grains.radius.mean())
-        out = {"iteration": state.iteration, "n_vertices": t.n_vertices, "overlap_true": t.overlap}
-        for name, est in (("gg", t.grain_grain), ("gw", t.grain_wall)):
-            q1, q2, q3 = _quartiles(est / delta - 1.0)
-            out |= {
-                f"overlap_error_{name}_q1": q1,
-                f"overlap_error_{name}_median": q2,
-                f"overlap_error_{name}_q3": q3,
-                f"overlap_missed_{name}": float(np.mean(est <= 0.0)),
-            }
-        return out
-    s = state.loading
-    return {
-        "iteration": state.iteration,
-        "n_vertices": s.n_vertices,
-        "dem_time": s.steps * s.dt,
-        **oedometer.observables(s.grains, s.walls, s.contacts, s.reference_height),
-        "kinetic_energy": s.kinetic,
-        "elastic_energy": s.elastic,
-        "dem_steps": s.steps,
-        "converged": int(s.converged),
-        "dt_dem": s.dt,
-    }
+        return {"iteration": state.iteration, **overlap_study.record(state.overlap)}
+    return {"iteration": state.iteration, **sample_study.record(state.loading)}
 
 
 def _current(state: State) -> tuple[Grains, Walls, Contacts]:
