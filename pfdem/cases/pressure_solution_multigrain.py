@@ -145,17 +145,17 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         spin=np.zeros_like(g.spin),
     )  # fmt: skip
     x0, x1, y0, y1 = box(stage.walls)
-    margin = p.mesh_margin * _mean_radius(p)
+    r = _mean_radius(p)
+    margin = p.mesh_margin * r
     extent = np.array([x0 - margin, x1 + margin, y0 - margin, y1 + margin])
     with clock("coupling"):
         m = ps.mesh(tuple(extent.tolist()), config.phasefield, (p.dilation, p.dilation))
         outlines = dem.world_vertices(grains)
-        r = _mean_radius(p)
         force = p.sample.line_force_factor * config.material.young_modulus * r * 2.0 * r
         cal = ps.pressed_calibration(m, config.material, r, force, p.vertices,
                                      p.calibration_level)  # fmt: skip
         pairs = ps.contact_energies(grains, stage.contacts, config.material)
-        colouring = ps.colour(m, grains, p.colouring_margin * _mean_radius(p))
+        colouring = ps.colour(m, grains, p.colouring_margin * r)
         sources = ps.sources(
             m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
             config.phasefield,
