@@ -15,8 +15,6 @@ import numpy as np
 from pfdem import dem
 from pfdem.cases import iteration_progress, no_criterion, oedometer
 from pfdem.config import Config, SampleParams, param, section
-from pfdem.dem.walls import box
-from pfdem.state import Contacts, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -31,29 +29,14 @@ class Params:
 DEFAULTS = {"run.max_iterations": 3}
 
 
-@dataclass(frozen=True, slots=True)
-class State:
-    """Checkpointed state: the DEM equilibrium and what its relaxation reported."""
-
-    iteration: int
-    grains: Grains
-    walls: Walls
-    contacts: Contacts
-    reference_height: float  # m, box height of the built sample
-    relaxation: oedometer.Relaxation
-
-
-def _state(iteration: int, stage: dem.Stage, height: float, built: bool = True) -> State:
-    return State(iteration, stage.grains, stage.walls, stage.contacts, height,
-                 oedometer.Relaxation.of(stage, built))  # fmt: skip
+State = oedometer.Equilibrium  # the equilibrium and its relaxation's report: all it keeps
 
 
 def build(config: Config, clock: Clock = UNTIMED) -> State:
     """Generate and load the disks (no dissolvable ones), relax with friction."""
     with clock("dem"):
         stage, built = oedometer.relaxed_sample(config, config.case_params.sample)
-    _, _, y0, y1 = box(stage.walls)
-    return _state(0, stage, float(y1 - y0), built)
+    return State.built(stage, built)
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -62,7 +45,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
                     * config.case_params.load_factor)  # fmt: skip
     with clock("dem"):
         stage = dem.relax(state.grains, walls, state.contacts, config.material, config.dem)
-    return _state(state.iteration + 1, stage, state.reference_height)
+    return state.relaxed(stage)
 
 
 done, progress = no_criterion, iteration_progress  # the driver stops at run.max_iterations
@@ -71,13 +54,11 @@ done, progress = no_criterion, iteration_progress  # the driver stops at run.max
 def record(state: State) -> dict[str, float]:
     return {
         "iteration": state.iteration,
-        **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
-        **state.relaxation.record(),  # steps, converged, residual, dt
+        **state.observables(),  # k0, stresses, strain, ...; steps, converged, residual, dt
     }
 
 
-def snapshot(state: State) -> dict[str, np.ndarray]:
-    return oedometer.snapshot(state.iteration, state.grains, state.walls, state.contacts)
+snapshot = State.snapshot
 
 
 def static(state: State) -> dict[str, np.ndarray]:

@@ -31,8 +31,7 @@ import numpy as np
 from pfdem import dem
 from pfdem.cases import oedometer
 from pfdem.config import Config, SampleParams, param
-from pfdem.dem.walls import box
-from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import DISSOLVABLE
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -70,16 +69,10 @@ dissolved to 30 %); paper: the paper's sample and its representative radius step
 
 
 @dataclass(frozen=True, slots=True)
-class State:
-    """Checkpointed state: the DEM state and what the last relaxation reported."""
+class State(oedometer.Equilibrium):
+    """Checkpointed state: the equilibrium, the initial radii and the schedule's f_s."""
 
-    iteration: int
-    grains: Grains
-    walls: Walls
-    contacts: Contacts
     initial_radius: np.ndarray  # (G,) m
-    reference_height: float  # m, H₀
-    relaxation: oedometer.Relaxation
     scheduled: float  # 1, f_s
 
 
@@ -97,23 +90,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         kind[chosen] = DISSOLVABLE
         grains = dataclasses.replace(made.grains, kind=kind)
         stage = dem.relax(grains, made.walls, made.contacts, config.material, config.dem)
-    height = box(stage.walls)[3] - box(stage.walls)[2]
-    return _state(0, stage, grains.radius.copy(), height, made.converged)
-
-
-def _state(
-    iteration, stage: dem.Stage, initial_radius, height, built=True, scheduled=0.0
-) -> State:
-    return State(
-        iteration=iteration,
-        grains=stage.grains,
-        walls=stage.walls,
-        contacts=stage.contacts,
-        initial_radius=initial_radius,
-        reference_height=float(height),
-        relaxation=oedometer.Relaxation.of(stage, built),
-        scheduled=scheduled,
-    )
+    return State.built(stage, made.converged, initial_radius=grains.radius.copy(), scheduled=0.0)
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -130,7 +107,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     n = state.iteration + 1
     r0 = state.initial_radius[diss]
     scheduled = oedometer.scheduled_fraction(r0, np.maximum(r0 - n * loss, loss))
-    return _state(n, stage, state.initial_radius, state.reference_height, scheduled=scheduled)
+    return state.relaxed(stage, scheduled=scheduled)
 
 
 def _dissolved(state: State) -> float:
@@ -155,14 +132,11 @@ def record(state: State) -> dict[str, float]:
         "scheduled_fraction": state.scheduled,
         "dissolved_fraction_total": lost / area0,
         "dissolved_area": lost,
-        **oedometer.observables(g, state.walls, state.contacts, state.reference_height),
-        **state.relaxation.record(),
+        **state.observables(),
     }
 
 
-def snapshot(state: State) -> dict[str, np.ndarray]:
-    """Grain outlines and the contact list (contact grains by grain id)."""
-    return oedometer.snapshot(state.iteration, state.grains, state.walls, state.contacts)
+snapshot = State.snapshot
 
 
 def static(state: State) -> dict[str, np.ndarray]:

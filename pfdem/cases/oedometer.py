@@ -1,6 +1,6 @@
 """What every oedometer case shares: its sample section, the built and relaxed sample, the
-measured observables, the report of the last relaxation, the snapshot of a state and the stop
-criterion of a dissolution run.
+state at an equilibrium (with the report of its relaxation), the measured observables, the
+snapshot and the stop criterion of a dissolution run.
 
 Shared by the DEM-only and the PFDEM oedometer cases so that their run files hold the same
 variables under the same names (:mod:`pfdem.io.schema`).
@@ -8,9 +8,10 @@ variables under the same names (:mod:`pfdem.io.schema`).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 
@@ -93,6 +94,45 @@ class Relaxation:
         return {"dem_steps": self.steps, "converged": int(self.converged),
                 "unbalanced_force": self.unbalanced, "dt_dem": self.dt,
                 "dt_ratio": self.dt_ratio}  # fmt: skip
+
+
+@dataclass(frozen=True, slots=True)
+class Equilibrium:
+    """The state every oedometer case keeps: the DEM equilibrium its last iteration relaxed to,
+    H₀ and what that relaxation reported. A case's ``State`` extends it with its own
+    book-keeping (``class State(oedometer.Equilibrium)``; checkpoints name the fields alike)."""
+
+    iteration: int
+    grains: Grains
+    walls: Walls
+    contacts: Contacts
+    reference_height: float  # m, H₀, box height of the built (iteration 0) equilibrium
+    relaxation: Relaxation
+
+    @classmethod
+    def built(cls, stage: dem.Stage, built: bool, **own: Any) -> Self:
+        """Iteration 0 at the relaxed built sample ``stage`` (``built`` False: its loadings
+        did not converge), with the case's ``own`` fields."""
+        _, _, y0, y1 = box(stage.walls)
+        return cls(iteration=0, grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
+                   reference_height=float(y1 - y0), relaxation=Relaxation.of(stage, built),
+                   **own)  # fmt: skip
+
+    def relaxed(self, stage: dem.Stage, **changes: Any) -> Self:
+        """The next iteration at the equilibrium ``stage``, with the case's ``changes``."""
+        return dataclasses.replace(
+            self, iteration=self.iteration + 1, grains=stage.grains, walls=stage.walls,
+            contacts=stage.contacts, relaxation=Relaxation.of(stage), **changes,
+        )  # fmt: skip
+
+    def observables(self) -> dict[str, float]:
+        """The :func:`observables` of the equilibrium and the report of its relaxation."""
+        measured = observables(self.grains, self.walls, self.contacts, self.reference_height)
+        return {**measured, **self.relaxation.record()}
+
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """The :func:`snapshot` of the equilibrium."""
+        return snapshot(self.iteration, self.grains, self.walls, self.contacts)
 
 
 def observables(

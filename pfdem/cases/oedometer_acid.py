@@ -5,21 +5,15 @@ Sample (paper Table 1): undissolvable disks and a population of dissolvable disk
 loaded, discretised into polygons (squares replace their circumscribed disks) and loaded
 again; the top wall holds the line force 4·Y·R̄/2000 N/m.
 
-One PFDEM iteration (:func:`pfdem.coupling.acid.iterate`, as in the paper): every
-dissolvable grain's η is rebuilt from its polygon on the shared grain patch; the phase field
-(acid tilt, no solute: it is evacuated) runs for the interval that lowers each equivalent
-radius by ``size_step``·R̄_d,0; the new polygons follow the η = ½ fronts (edge by edge, so a
-square's corners survive; ``extraction: contour`` resamples the contour instead, which rounds
-them), σ kept; grains below ``min_size`` of their initial equivalent radius are removed
-(recorded); the DEM relaxes the oedometer to equilibrium, and the observables are measured.
-Why the default acid energy keeps squares square: ``docs/case_notes/oedometer_acid.rst``
-(shown with the case in the documentation).
+One iteration is :func:`pfdem.coupling.acid.iterate`: every dissolvable grain dissolves by
+``size_step``·R̄_d,0 of equivalent radius, those below ``min_size`` of their initial one are
+removed, the oedometer relaxes to equilibrium. Why the default acid energy keeps squares
+square: ``docs/case_notes/oedometer_acid.rst`` (shown with the case in the documentation).
 
 The run stops when ``target_dissolved`` of the initial dissolvable surface has dissolved.
-``dissolve: false`` is the no-dissolution control: nothing is dissolved or removed, the
-relaxations run as in a dissolution run, and the run stops when the schedule would have
-dissolved ``target_dissolved``. Both record the scheduled fraction f_s, so the
-control is a curve beside the dissolution run, iteration by iteration.
+``dissolve: false`` is the no-dissolution control: the same relaxations with nothing
+dissolved, stopped when the schedule would have dissolved ``target_dissolved``. Both record
+the scheduled fraction f_s, so the control is a curve beside the dissolution run.
 
 =========  ==================================================================
 symbol     meaning
@@ -35,7 +29,6 @@ H₀         box height of the built (iteration 0) equilibrium, m
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Literal
 
@@ -45,9 +38,8 @@ from pfdem import dem
 from pfdem.cases import oedometer
 from pfdem.config import Config, ConfigError, SampleParams, param
 from pfdem.coupling import acid
-from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import DISSOLVABLE
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -92,24 +84,17 @@ PROFILES = {
 
 
 @dataclass(frozen=True, slots=True)
-class State:
-    """Checkpointed state: the DEM state, the dissolution book-keeping, what the last
-    relaxation reported."""
+class State(oedometer.Equilibrium):
+    """Checkpointed state: the equilibrium and the dissolution book-keeping."""
 
-    iteration: int
     time: float  # s, phase-field time
-    grains: Grains
-    walls: Walls
-    contacts: Contacts
     initial_area: np.ndarray  # (G₀,) m², by original grain id
     dissolvable_ids: np.ndarray  # (D₀,) int, original ids of the dissolvable grains
     patch_radius: float  # m, largest dissolvable outline radius at the start
-    reference_height: float  # m, H₀
     gain: float  # running correction of the dissolution interval
     size_reduction: float  # 1, achieved mean R_eq drop / R̄_d,0 in the last iteration
     removed: int  # grains removed in the last iteration
     lost_area: float  # m², detached pieces dropped so far (counted as dissolved)
-    relaxation: oedometer.Relaxation
     scheduled: float = 0.0  # 1, f_s
 
 
@@ -135,32 +120,19 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         raise ConfigError(f"the sample file {p.sample.file} has no dissolvable grain (kind 1)")
     initial_area = np.zeros(int(g.ident.max()) + 1)
     initial_area[g.ident] = polygon.area(g.shape)
-    _, _, y0, y1 = box(stage.walls)
-    return State(
-        iteration=0, time=0.0, grains=g, walls=stage.walls, contacts=stage.contacts,
-        initial_area=initial_area, dissolvable_ids=g.ident[diss],
-        patch_radius=float(polygon.lengths(g.shape[diss]).max()),
-        reference_height=float(y1 - y0), gain=1.0, size_reduction=0.0, removed=0,
-        lost_area=0.0, relaxation=oedometer.Relaxation.of(stage, built),
+    return State.built(
+        stage, built, time=0.0, initial_area=initial_area, dissolvable_ids=g.ident[diss],
+        patch_radius=float(polygon.lengths(g.shape[diss]).max()), gain=1.0,
+        size_reduction=0.0, removed=0, lost_area=0.0,
     )  # fmt: skip
 
 
-def _scheduled(state: State, config: Config, iteration: int) -> float:
-    """f_s after ``iteration`` iterations."""
+def _scheduled(state: State, config: Config) -> float:
+    """f_s after the next iteration."""
     p = config.case_params
     r0 = _r_eq(state.initial_area[state.dissolvable_ids])
-    now = r0 - iteration * p.size_step * _initial_dissolvable_radius(state)
+    now = r0 - (state.iteration + 1) * p.size_step * _initial_dissolvable_radius(state)
     return oedometer.scheduled_fraction(r0, np.where(now < p.min_size * r0, 0.0, now))
-
-
-def _next(state: State, config: Config, relaxed: dem.Stage, **changes) -> State:
-    """The next iteration's state: the ``relaxed`` oedometer and what its relaxation
-    reported, the schedule's f_s, and the caller's ``changes``."""
-    return dataclasses.replace(
-        state, iteration=state.iteration + 1, grains=relaxed.grains, walls=relaxed.walls,
-        contacts=relaxed.contacts, relaxation=oedometer.Relaxation.of(relaxed),
-        scheduled=_scheduled(state, config, state.iteration + 1), **changes,
-    )  # fmt: skip
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -171,7 +143,8 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         with clock("dem"):
             relaxed = dem.relax(state.grains, state.walls, state.contacts, config.material,
                                 config.dem)  # fmt: skip
-        return _next(state, config, relaxed, size_reduction=0.0, removed=0)
+        return state.relaxed(relaxed, scheduled=_scheduled(state, config), size_reduction=0.0,
+                             removed=0)  # fmt: skip
     g = state.grains
     r0 = _initial_dissolvable_radius(state)
     depth = p.size_step * r0
@@ -183,8 +156,8 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         extraction=p.extraction, clock=clock,
     )  # fmt: skip
     result = outcome.dissolution
-    return _next(
-        state, config, outcome.relaxed, time=state.time + result.interval,
+    return state.relaxed(
+        outcome.relaxed, scheduled=_scheduled(state, config), time=state.time + result.interval,
         gain=acid.next_gain(state.gain, depth, outcome.achieved),
         size_reduction=outcome.achieved / r0, removed=outcome.removed,
         lost_area=state.lost_area + float(result.lost_area.sum()),
@@ -226,14 +199,12 @@ def record(state: State) -> dict[str, float]:
         "mean_radius": float(_r_eq(polygon.area(state.grains.shape[diss])).mean())
         if diss.any() else 0.0,
         "size_reduction": state.size_reduction,
-        **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
         "grains_removed": state.removed,
-        **state.relaxation.record(),
+        **state.observables(),
     }  # fmt: skip
 
 
-def snapshot(state: State) -> dict[str, np.ndarray]:
-    return oedometer.snapshot(state.iteration, state.grains, state.walls, state.contacts)
+snapshot = State.snapshot
 
 
 def static(state: State) -> dict[str, np.ndarray]:

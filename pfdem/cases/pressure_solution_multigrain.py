@@ -7,15 +7,12 @@ relaxed with friction under the top line force ``line_force_factor``·Y·R̄ N/m
 solution (kind DISSOLVABLE). The phase-field mesh is the box ± ``mesh_margin``·R̄, fixed for
 the run.
 
-One iteration is :func:`pfdem.coupling.pressure_solution.iterate` (its module docstring
-lists the stages, each of which conserves Σ∫η + ∫c; ``mass_total`` records it) with the DEM
-as mechanics: ``pf_steps`` phase-field steps (Table 3: 8 of dt₀ = 0.01 s, the levels control
-halving dt₀ as the mean |E_d| on contact nodes crosses 0.07/0.15/0.25, the original's
-values), then the DEM relaxes the new polygons to equilibrium under the force-controlled top
-wall. E_mec comes from every grain–grain contact (U = (2/5)·k·δ^{5/2}, k = 4/3·Y*·√R*; the
-walls carry none, as in the paper). So a record holds one instant: the time after the
-interval, the strain, stresses and compacities of the equilibrium that followed it, the
-sphericities of its outlines.
+One iteration is :func:`pfdem.coupling.pressure_solution.iterate` with the DEM as mechanics:
+``pf_steps`` phase-field steps, then the DEM relaxes the new polygons under the
+force-controlled top wall; E_mec comes from every grain–grain contact (the walls carry none,
+as in the paper). So a record holds one instant: the time after the interval, the strain,
+stresses and compacities of the equilibrium that followed it, the sphericities of its
+outlines.
 
 The load of the original code, the overlaps the phase field makes, the calibration of α and
 how Table 3 maps to SI:
@@ -47,7 +44,7 @@ from pfdem.coupling import pressure_solution as ps
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
 from pfdem.geometry.sphericity import INDICES, WidthLength, sphericity_indices, sphericity_record
-from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import DISSOLVABLE
 from pfdem.timing import UNTIMED, Clock
 
 _TABLE_3 = {
@@ -97,23 +94,17 @@ class Params:
 
 
 @dataclass(frozen=True, slots=True)
-class State:
-    """Checkpointed state: the DEM equilibrium, the fields on it (shared phase variables,
+class State(oedometer.Equilibrium):
+    """Checkpointed state: the equilibrium, the fields on it (shared phase variables,
     ``sources.colouring`` says which grains each holds) and the maps of the next interval."""
 
-    iteration: int
     time: float  # s, phase-field time
-    grains: Grains
-    walls: Walls
-    contacts: Contacts  # of the last DEM equilibrium
     sources: ps.Sources
     extent: np.ndarray  # (4,) m   mesh x_min, x_max, y_min, y_max
     alpha: float
     calibration_overlap: float  # m
-    reference_height: float  # m, H₀
     sphericity: np.ndarray  # (G, 5) 1, of the outlines, indices in INDICES order
     balance: ps.Balance
-    relaxation: oedometer.Relaxation
 
 
 def mesh(state: State, config: Config) -> ps.Mesh:
@@ -160,11 +151,10 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
             m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
             config.phasefield,
         )  # fmt: skip
-    return State(
-        iteration=0, time=0.0, grains=grains, walls=stage.walls, contacts=stage.contacts,
-        sources=sources, extent=extent, alpha=cal.alpha, calibration_overlap=cal.overlap,
-        reference_height=y1 - y0, sphericity=sphericity_indices(outlines, p.width_length),
-        balance=ps.balance(m, sources), relaxation=oedometer.Relaxation.of(stage, built),
+    return State.built(
+        replace(stage, grains=grains), built, time=0.0, sources=sources, extent=extent,
+        alpha=cal.alpha, calibration_overlap=cal.overlap,
+        sphericity=sphericity_indices(outlines, p.width_length), balance=ps.balance(m, sources),
     )  # fmt: skip
 
 
@@ -180,13 +170,10 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         margin=p.colouring_margin * _mean_radius(p), alpha=state.alpha,
         iteration=state.iteration + 1, clock=clock,
     )  # fmt: skip
-    relaxed = it.motion.report
-    return replace(
-        state, iteration=state.iteration + 1, time=state.time + it.elapsed,
-        grains=relaxed.grains, walls=relaxed.walls, contacts=relaxed.contacts,
-        sources=it.sources,
+    return state.relaxed(
+        it.motion.report, time=state.time + it.elapsed, sources=it.sources,
         sphericity=sphericity_indices(dem.world_vertices(it.shaped), p.width_length),
-        balance=ps.balance(m, it.sources, it), relaxation=oedometer.Relaxation.of(relaxed),
+        balance=ps.balance(m, it.sources, it),
     )  # fmt: skip
 
 
@@ -199,16 +186,15 @@ def record(state: State) -> dict[str, float]:
     return {
         "iteration": state.iteration,
         "time": state.time,
-        **oedometer.observables(state.grains, state.walls, state.contacts, state.reference_height),
+        **state.observables(),
         **state.balance.record(),
         "phase_variables": len(state.sources.fields.eta),
-        **state.relaxation.record(),
         **sphericity_record("mean_sphericity_", mean),
     }
 
 
 def snapshot(state: State) -> dict[str, np.ndarray]:
-    out = oedometer.snapshot(state.iteration, state.grains, state.walls, state.contacts)
+    out = state.snapshot()
     out["phase_variable"] = state.sources.colouring.variable
     for k, name in enumerate(INDICES):
         out[f"grain_sphericity_{name}"] = state.sphericity[:, k]

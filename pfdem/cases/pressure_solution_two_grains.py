@@ -2,13 +2,9 @@
 
 Two grains of radius R sit one above the other on the line x = 0, their outlines overlapping
 by δ (10 % of R). One iteration is :func:`pfdem.coupling.pressure_solution.iterate` with the
-DEM replaced by the analytic contact (:func:`~pfdem.coupling.pressure_solution.held_contact`,
-"analytic DEM"): after ``pf_steps`` phase-field steps (the levels control picks dt₀/2^k from
-the mean |E_d| on contact nodes, paper thresholds 0.025/0.05/0.075) the overlap δ_m of the
-η = ½ outlines is measured along the line of centres, and each grain moves by ±(δ − δ_m)/2
-along it (only when δ_m < δ unless ``separation``), its η with it (∫η restored); the solute
-left on nodes the grains now cover is moved out (unless ``move_out`` is false, ∫c conserved),
-so Σ∫η + ∫c is conserved to round-off over the whole run.
+analytic contact as mechanics (:func:`~pfdem.coupling.pressure_solution.held_contact`, the
+"analytic DEM"): ``pf_steps`` phase-field steps, then the overlap δ_m of the η = ½ outlines
+is measured along the line of centres and the grains move back to δ, their fields with them.
 
 How the original code ran this case, the calibration of α, why the grains only approach by
 default, the creep exponent to expect and how Table 2 maps to SI:
