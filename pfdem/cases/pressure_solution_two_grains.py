@@ -100,6 +100,8 @@ class Measures:
 
 @dataclass(frozen=True, slots=True)
 class State:
+    """Checkpointed state: the two grains, their fields and sources, what was measured."""
+
     iteration: int
     radius: float  # m, initial radius R
     time: float  # s
