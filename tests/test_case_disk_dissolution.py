@@ -9,6 +9,7 @@ import pytest
 
 from pfdem.cases import disk_dissolution as case
 from pfdem.config import Config, RunParams, SampleParams
+from pfdem.dem.walls import box
 from pfdem.io import checkpoint, schema
 from pfdem.state import DISSOLVABLE
 
@@ -72,6 +73,33 @@ def test_the_control_runs_the_same_iterations_and_removes_nothing(built, config)
     expected = [1 - ((r0 - k * dr) ** 2).sum() / (r0**2).sum() for k in range(1, len(scheduled) + 1)]
     np.testing.assert_allclose(scheduled, expected, rtol=1e-12)
     assert scheduled[-1] >= 0.3 > scheduled[-2]  # the dissolution run's stop, same n
+
+
+def test_every_state_is_an_equilibrium_measured_against_the_built_height(built, config):
+    """The oedometer state (:class:`pfdem.cases.oedometer.Equilibrium`): H₀ is the built box
+    height and stays; a step moves to the relaxed equilibrium, records its report and its
+    strain (H₀ − H)/H₀, and keeps the case's own fields."""
+    _, _, y0, y1 = box(built.walls)
+    assert built.reference_height == y1 - y0 and built.iteration == 0
+    after = case.step(built, config)
+    _, _, y0, y1 = box(after.walls)
+    rec = case.record(after)
+    assert after.iteration == 1 and after.reference_height == built.reference_height
+    assert rec["vertical_strain"] == pytest.approx((built.reference_height - (y1 - y0))
+                                                   / built.reference_height, rel=1e-12)  # fmt: skip
+    assert rec["dem_steps"] == after.relaxation.steps > 0 and rec["converged"] == 1
+    assert after.initial_radius is built.initial_radius
+
+
+def test_the_checkpoint_names_the_equilibrium_fields_at_the_top(built, tmp_path):
+    """A case state extends the equilibrium without nesting it: its checkpoint members are
+    ``state.grains.…``, ``state.reference_height``, ``state.relaxation.…`` as before."""
+    path = tmp_path / "ckpt.npz"
+    checkpoint.save(path, built)
+    with np.load(path) as archive:
+        names = set(archive.files)
+    assert {"state.iteration", "state.grains.position", "state.reference_height",
+            "state.relaxation.steps", "state.initial_radius", "state.scheduled"} <= names  # fmt: skip
 
 
 def test_resume_from_checkpoint_is_identical(built, config, tmp_path):
