@@ -4,7 +4,8 @@ Two grains of radius R sit one above the other on the line x = 0, their outlines
 by δ (10 % of R). One iteration is :func:`pfdem.coupling.pressure_solution.iterate` with the
 analytic contact as mechanics (:func:`~pfdem.coupling.pressure_solution.held_contact`, the
 "analytic DEM"): ``pf_steps`` phase-field steps, then the overlap δ_m of the η = ½ outlines
-is measured along the line of centres and the grains move back to δ, their fields with them.
+is measured along the line of centres and the grains move back to δ (only closer unless
+``separation``), their fields with them.
 
 How the original code ran this case, the calibration of α, why the grains only approach by
 default, the creep exponent to expect and how Table 2 maps to SI:
