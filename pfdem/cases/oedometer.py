@@ -110,12 +110,12 @@ class Equilibrium:
     relaxation: Relaxation
 
     @classmethod
-    def built(cls, stage: dem.Stage, built: bool, **own: Any) -> Self:
-        """Iteration 0 at the relaxed built sample ``stage`` (``built`` False: its loadings
-        did not converge), with the case's ``own`` fields."""
+    def built(cls, stage: dem.Stage, converged: bool, **own: Any) -> Self:
+        """Iteration 0 at the relaxed built sample ``stage`` (``converged`` False: its
+        loadings did not converge), with the case's ``own`` fields."""
         _, _, y0, y1 = box(stage.walls)
         return cls(iteration=0, grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
-                   reference_height=float(y1 - y0), relaxation=Relaxation.of(stage, built),
+                   reference_height=float(y1 - y0), relaxation=Relaxation.of(stage, converged),
                    **own)  # fmt: skip
 
     def relaxed(self, stage: dem.Stage, **changes: Any) -> Self:
