@@ -290,10 +290,12 @@ def test_largest_change_is_numpys_maximum_and_sees_non_finite_values():
     rng = np.random.default_rng(5)
     old = rng.random((3, 10_001))
     new = old + rng.normal(0.0, 1e-3, old.shape)
-    for threads in (1, 2):
-        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
-        change, finite = largest_change(new, old)
-        assert finite and change == np.max(np.abs(new - old))
-    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    try:
+        for threads in (1, 2):
+            numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+            change, finite = largest_change(new, old)
+            assert finite and change == np.max(np.abs(new - old))
+    finally:
+        numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     new[2, 9_999] = np.nan
     assert not largest_change(new, old)[1]

@@ -95,7 +95,7 @@ class State(oedometer.Equilibrium):
     size_reduction: float  # 1, achieved mean R_eq drop / R̄_d,0 in the last iteration
     removed: int  # grains removed in the last iteration
     lost_area: float  # m², detached pieces dropped so far (counted as dissolved)
-    scheduled: float = 0.0  # 1, f_s
+    scheduled: float  # 1, f_s
 
 
 _r_eq = polygon.equivalent_radius
@@ -123,7 +123,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     return State.built(
         stage, built, time=0.0, initial_area=initial_area, dissolvable_ids=g.ident[diss],
         patch_radius=float(polygon.lengths(g.shape[diss]).max()), gain=1.0,
-        size_reduction=0.0, removed=0, lost_area=0.0,
+        size_reduction=0.0, removed=0, lost_area=0.0, scheduled=0.0,
     )  # fmt: skip
 
 
