@@ -956,8 +956,9 @@ claims:
   kind: choice
   statistic: "k0 at x, exact disks minus 80-gons, the same seeds, each shape and fraction, after both preparations"
   at: exact_disks
-  campaign: none yet
-  runs: "none yet (the paper acid and preparation campaigns with an undissolvable_shape column, polygon and disk on the same seeds)"
+  compute: {name: paired_alike, var: k0, column: undissolvable, low: polygon, high: disk, by: [shape, fraction, preparation]}
+  campaign: undissolvable
+  runs: "undissolvable campaign: the acid campaign's configurations (10 seeds, frictionless preparation) and the preparation campaign's dissolution rows (5 seeds, frictional), polygon and disk on the same seeds"
   rule: likeness
   margin: 0.02
   margin_reason: "the k0 effects the conclusions of §3 rest on are 0.01–0.03 (as for the REV and the time step): a discretisation that moved k0 by more could move those verdicts"
@@ -967,8 +968,9 @@ claims:
   kind: choice
   statistic: "vertical strain at x, exact disks minus 80-gons, the same seeds, each shape and fraction, after both preparations (relative)"
   at: exact_disks
-  campaign: none yet
-  runs: "none yet (the paper acid and preparation campaigns with an undissolvable_shape column, polygon and disk on the same seeds)"
+  compute: {name: paired_alike, var: vertical_strain, column: undissolvable, low: polygon, high: disk, by: [shape, fraction, preparation], relative: true}
+  campaign: undissolvable
+  runs: "undissolvable campaign: the acid campaign's configurations (10 seeds, frictionless preparation) and the preparation campaign's dissolution rows (5 seeds, frictional), polygon and disk on the same seeds"
   rule: likeness
   margin: 0.1
   margin_reason: "relative to the mean strain, the margin of the shape likeness acid.strain_shape_alike: a discretisation may not move the strain by more than a verdict on the strain allows"
@@ -978,8 +980,9 @@ claims:
   kind: choice
   statistic: "compacity(0) − compacity(x), exact disks minus 80-gons, the same seeds, each shape and fraction, after both preparations (relative)"
   at: exact_disks
-  campaign: none yet
-  runs: "none yet (the paper acid and preparation campaigns with an undissolvable_shape column, polygon and disk on the same seeds)"
+  compute: {name: paired_alike, var: compacity, column: undissolvable, low: polygon, high: disk, by: [shape, fraction, preparation], change: true, relative: true}
+  campaign: undissolvable
+  runs: "undissolvable campaign: the acid campaign's configurations (10 seeds, frictionless preparation) and the preparation campaign's dissolution rows (5 seeds, frictional), polygon and disk on the same seeds"
   rule: likeness
   margin: 0.1
   margin_reason: "relative to the mean change, the margin of acid.compacity_shape_alike"
@@ -989,8 +992,9 @@ claims:
   kind: choice
   statistic: "undissolvable–dissolvable contacts at x, exact disks minus 80-gons, the same seeds, each shape and fraction, after both preparations (relative)"
   at: exact_disks
-  campaign: none yet
-  runs: "none yet (the paper acid and preparation campaigns with an undissolvable_shape column, polygon and disk on the same seeds)"
+  compute: {name: paired_alike, var: contacts_ud, column: undissolvable, low: polygon, high: disk, by: [shape, fraction, preparation], relative: true}
+  campaign: undissolvable
+  runs: "undissolvable campaign: the acid campaign's configurations (10 seeds, frictionless preparation) and the preparation campaign's dissolution rows (5 seeds, frictional), polygon and disk on the same seeds"
   rule: likeness
   margin: 0.1
   margin_reason: "relative to the mean count; the ud counts of Fig. 12 fall by half over the dissolution, a tenth of the count is a fifth of that effect"

@@ -292,6 +292,29 @@ def alike(ds, c, claim, results) -> Found:
     return out
 
 
+def paired_alike(ds, c, claim, results) -> Found:
+    """``high`` minus ``low`` run of var(x) (or of its change from 0) on the same ``match``
+    columns (the seed), per group of ``by``: the paired differences equivalent to 0 within
+    the margin (relative: times the mean of both runs' values)."""
+    match = c.get("match", ["seed"])
+    out = []
+    for label, part in _groups(_select(ds, c.get("select")), c.get("by", [])):
+        low, high = _split(part, c)
+        keys = [{tuple(str(g[k].values[r]) for k in match): r for r in range(g.sizes["run"])}
+                for g in (low, high)]  # fmt: skip
+        both = sorted(set(keys[0]) & set(keys[1]))
+        for name, x in _abscissae(part, claim["_at"]):
+            a, b = (_drop(g, c["var"], x, c.get("change", False)) for g in (low, high))
+            a = np.array([a[keys[0][k]] for k in both])
+            b = np.array([b[keys[1][k]] for k in both])
+            pooled = np.concatenate([a, b])
+            pooled = pooled[np.isfinite(pooled)]
+            scale = (abs(pooled.mean()) if len(pooled) else np.nan) if c.get("relative") else 1.0
+            row = stats.tost(b - a, None, claim["margin"] * scale)
+            out.append((_join(label, name), row, row["outcome"]))
+    return out
+
+
 def _join(*parts: str) -> str:
     return ", ".join(p for p in parts if p)
 
@@ -590,7 +613,7 @@ def runs_per_value(ds, c, claim, results) -> Found:
 
 STATISTICS: dict[str, Callable] = {f.__name__: f for f in (
     drop, rise, drop_order, value_order, control, change_percent, setup_count, run_mean_order,
-    slope, slope_change, alike, run_change, run_end, creep, andrade, mass, mass_loss,
+    slope, slope_change, alike, paired_alike, run_change, run_end, creep, andrade, mass, mass_loss,
     late_change, rate_order, mirror, variant_order, pattern, linearity, linearity_gain,
     noise_order, noise_variant, overlap_spread, representative, time_step, deviation_order,
     deviation_alike, rev_alike, runs_per_group, runs_per_value)}  # fmt: skip

@@ -8,3 +8,4 @@ campaigns:
   - pressure_solution
   - pressure_solution_multigrain
   - preparation
+  - undissolvable

@@ -13,6 +13,7 @@ properties:
   shape: {$ref: "#/$defs/word"}
   fraction: {type: number}
   preparation: {$ref: "#/$defs/word"}
+  undissolvable: {$ref: "#/$defs/word"}
   dissolve: {type: boolean}
   study: {$ref: "#/$defs/word"}
   contact_smoothing: {type: number}

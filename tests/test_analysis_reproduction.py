@@ -244,3 +244,28 @@ def test_run_parameters_are_found_in_a_results_folder_moved_elsewhere(tmp_path):
     gathered = xr.Dataset({"path": ("run", ["results/acid/runs/seed~0/run.nc"])})
     found = reproduction.Results(tmp_path / "elsewhere", data={"acid": gathered})
     assert found.parameters("acid") == {"case_params_sample_grains": 300}
+
+
+def _undissolvable(offset: float, seeds: int = 6) -> xr.Dataset:
+    """The acid runs of :func:`_acid` as polygons, and as disks whose k0 is ``offset`` higher
+    on the same seeds; the seeds' k0 differ by 0.05 (ten times the k0 margin's half)."""
+    base = _acid(seeds=seeds).assign_coords(preparation=("run", ["frictionless"] * 4 * seeds))
+    base["k0"] = base["k0"] + 0.05 * base["seed"]
+    parts = []
+    for shape, shift in (("polygon", 0.0), ("disk", offset)):
+        part = base.assign_coords(undissolvable=("run", [shape] * base.sizes["run"]))
+        part["k0"] = part["k0"] + shift * part["dissolved_fraction"] / 0.6
+        parts.append(part)
+    return xr.concat(parts, "run")
+
+
+def test_the_exact_disk_choice_pairs_seeds_and_turns_with_the_offset():
+    claim = "choice.exact_disks.k0"
+    rows = _rows(claim, undissolvable=_undissolvable(0.0))
+    # the seeds' spread (0.05 per seed) hides no offset once the same seeds are paired
+    assert len(rows) == 4 * 3 and {r.verdict for r in rows} == {stats.EQUIVALENT}
+    rows = _rows(claim, undissolvable=_undissolvable(0.06))
+    at15 = [r.verdict for r in rows if r.at.endswith("0.15")]
+    assert at15 == [stats.EQUIVALENT] * 4  # 0.015 at 15 %, inside the margin of 0.02
+    for x in ("0.3", "0.6"):  # 0.03 and 0.06, beyond the margin
+        assert [r.verdict for r in rows if r.at.endswith(x)] == [stats.DIFFERENT] * 4

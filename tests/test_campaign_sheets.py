@@ -26,7 +26,7 @@ def test_the_recorded_names_cover_every_committed_campaign_one_per_row():
     sheets = sorted(campaigns.ROOT.glob("*/runs.tsv"))
     assert {p.parent.name for p in sheets} == set(NAMES)
     rows = sum(len(p.read_text().splitlines()) - 1 for p in sheets)  # one run per row
-    assert rows == 570
+    assert rows == 686
     assert sum(len(n) for c in NAMES.values() for n in c.values()) == rows
 
 
