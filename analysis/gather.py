@@ -24,9 +24,9 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from pfdem import __version__
 from pfdem.io import netcdf
 from pfdem.io.netcdf import open_run
+from pfdem.version import __version__
 
 
 def series(run: xr.Dataset) -> xr.Dataset:

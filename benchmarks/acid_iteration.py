@@ -16,7 +16,7 @@ import warnings
 
 import numpy as np
 
-from pfdem import cli
+from pfdem import resolution
 from pfdem.cases import oedometer_acid
 from pfdem.timing import Clock
 
@@ -31,7 +31,7 @@ def main() -> None:
     parser.add_argument("--shape", default="square", choices=["square", "disk"])
     parser.add_argument("--grains", type=int, default=300)
     args = parser.parse_args()
-    config = cli.resolve(
+    config = resolution.resolve(
         "oedometer_acid", None,
         [f"case_params.sample.dissolvable_shape={args.shape}",
          f"case_params.sample.grains={args.grains}"],

@@ -2,7 +2,7 @@
 
 Writers (``--writers``, 2 as a campaign with ``--cores 2``) each write ``--runs`` short run
 files in the real layout and through the real append path (``netcdf.create``,
-``write_record``, ``write_snapshot``, created as ``pfdem run`` does by ``cli.start``) from a
+``write_record``, ``write_snapshot``, created as ``pfdem run`` does by ``driver.start``) from a
 built 12-grain disk_dissolution state: ``--records`` records each and a snapshot every
 ``--snapshot-every``. At the same time readers
 open the run files, mostly the ones being written: ``pfdem info`` and the gather rule's code
@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 
 from analysis.gather import gather
-from pfdem import cli
+from pfdem import cli, driver, resolution
 from pfdem.cases import disk_dissolution as case
 from pfdem.io import netcdf
 from pfdem.timing import Clock
@@ -44,10 +44,10 @@ def _message(err: Exception) -> str:
 def _built():
     """A tiny built state (12-grain disk_dissolution) and its config, record and snapshot:
     what every run file of the soak holds."""
-    config = cli.resolve("disk_dissolution", assignments=["case_params.sample.grains=12"])
+    config = resolution.resolve("disk_dissolution", assignments=["case_params.sample.grains=12"])
     state = case.build(config, Clock())
     record = case.record(state)
-    return config, state, record, cli.snapshot(case, state, config, record)
+    return config, state, record, driver.snapshot(case, state, config, record)
 
 
 def _write(folder: Path, writer: int, args, built, results) -> None:
@@ -58,7 +58,7 @@ def _write(folder: Path, writer: int, args, built, results) -> None:
     for n in range(args.runs):
         path = folder / f"w{writer}_{n:05d}.nc"
         try:
-            cli.start(case, config, state, path, {})  # as 'pfdem run': under a .part name
+            driver.start(case, config, state, path, {})  # as 'pfdem run': under a .part name
             for i in range(1, args.records):
                 netcdf.write_record(path, i, record)
                 appends += 1

@@ -27,7 +27,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from analysis import andrade
-from pfdem import cli
+from pfdem import resolution
 from pfdem.cases import pressure_solution_multigrain as multigrain
 from pfdem.cases import pressure_solution_two_grains as case
 
@@ -43,7 +43,7 @@ def run(
     profile: str, iterations: int, sets=(), module=case, name=CASE
 ) -> tuple[list[dict], float, float]:
     """Records of every iteration, the build time and the mean seconds per iteration."""
-    config = cli.resolve(name, profile, [*sets, f"run.max_iterations={iterations}"])
+    config = resolution.resolve(name, profile, [*sets, f"run.max_iterations={iterations}"])
     start = time.perf_counter()
     state = module.build(config)
     built = time.perf_counter() - start

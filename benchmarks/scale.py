@@ -39,11 +39,11 @@ def emit(name: str, value: float, unit: str) -> None:
 def measure(case_name: str, grains: int, iterations: int, sets: list[str]) -> dict:
     """Build and iterate one run in this process; the figures of one size (``sets``: more
     ``SECTION.KEY=VALUE`` assignments of its config)."""
-    from pfdem import cases, cli
+    from pfdem import cases, resolution
     from pfdem.dem.engine import crossing_time
     from pfdem.timing import Clock
 
-    config = cli.resolve(case_name, None, [f"case_params.sample.grains={grains}", *sets])
+    config = resolution.resolve(case_name, None, [f"case_params.sample.grains={grains}", *sets])
     case = cases.get(case_name)
     warnings.simplefilter("ignore", RuntimeWarning)
     t0 = time.perf_counter()

@@ -73,10 +73,10 @@ def _feed(digest, value) -> None:
 
 def run_hash(name: str) -> tuple[str, int]:
     """(hash, iterations) of run ``name`` of :data:`RUNS`."""
-    from pfdem import cases, cli
+    from pfdem import cases, resolution
 
     case_name, profile, assignments = RUNS[name]
-    config = cli.resolve(case_name, profile, assignments)
+    config = resolution.resolve(case_name, profile, assignments)
     case = cases.get(case_name)
     digest = hashlib.sha256()
     with warnings.catch_warnings():

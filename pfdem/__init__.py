@@ -11,6 +11,8 @@ import importlib
 import os
 import sys
 
+from pfdem.version import __version__ as __version__
+
 # numba's threading layer, chosen at the first parallel launch: OpenMP, then workqueue, TBB
 # last (numba's own order puts TBB first wherever libtbb is installed, and a 2 000-element
 # prange launch then costs 93–496 µs against about 5 µs with OpenMP). Set in the environment,
@@ -20,10 +22,9 @@ _LAYERS = os.environ.setdefault("NUMBA_THREADING_LAYER_PRIORITY", "omp workqueue
 if "numba" in sys.modules:  # imported before pfdem: its config has read the environment
     sys.modules["numba"].config.THREADING_LAYER_PRIORITY = _LAYERS.split()
 
-__version__ = "0.1.0"
 __all__ = [  # the names of pfdem.api
     "Case", "Config", "ConfigError", "SampleParams", "Sample", "Stage", "case", "defaults",
-    "dumps", "load_config", "measure", "open_run", "open_runs", "relax", "run", "sample",
+    "dumps", "load_config", "measure", "open_run", "open_runs", "relax", "resume", "run", "sample",
 ]  # fmt: skip
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from pfdem import cli
+from pfdem import driver, resolution
 from pfdem.cases import Case, get
 from pfdem.cases.oedometer import build_sample
 from pfdem.config import Config, ConfigError, SampleParams, dumps
@@ -45,6 +45,7 @@ __all__ = [
     "open_run",
     "open_runs",
     "relax",
+    "resume",
     "run",
     "sample",
 ]
@@ -55,12 +56,12 @@ def defaults(
 ) -> Config:
     """The config ``pfdem defaults CASE [--profile PROFILE]`` writes, with ``changes``
     (``{"section.key": value}``, nested sections as ``case_params.sample.grains``)."""
-    return cli.resolve(case_name, profile, changes=changes)
+    return resolution.resolve(case_name, profile, changes=changes)
 
 
 def load_config(text: str) -> Config:
     """A config from its YAML text (what ``pfdem run`` reads; errors are :class:`ConfigError`)."""
-    return cli.load_config(text)
+    return resolution.load_config(text)
 
 
 def case(name: str) -> Case:
@@ -72,7 +73,14 @@ def run(config: Config, path: str | Path, *, force: bool = False, quiet: bool = 
     """Build and run ``config`` to its end into the run file ``path`` (with its checkpoint
     beside it, resumable by ``pfdem resume``), and open it. ``quiet``: log lines instead of a
     progress bar."""
-    return open_run(cli.run(config, Path(path), force=force, quiet=quiet))
+    return open_run(driver.run(config, Path(path), force=force, quiet=quiet))
+
+
+def resume(path: str | Path, *, quiet: bool = True) -> xr.Dataset:
+    """Continue the run file ``path`` from its checkpoint to its end, as ``pfdem resume``
+    does (a finished run is left as it is), and open it."""
+    driver.resume(Path(path), quiet=quiet)
+    return open_run(path)
 
 
 def sample(config: Config) -> Sample:

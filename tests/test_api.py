@@ -20,6 +20,24 @@ def test_a_case_runs_from_python_into_a_run_file_it_opens(tmp_path):
     assert case.record(state)["k0"] == float(run["k0"][0])  # the same build, bit for bit
 
 
+def test_a_run_stopped_after_its_first_checkpoint_resumes_from_python(tmp_path):
+    """pfdem.resume continues a run file that holds only its build and first checkpoint
+    (as a kill leaves it) to the same records as a run from start to end, bit for bit."""
+    from pfdem import driver
+
+    config = pfdem.defaults("disk_dissolution", "quick", {
+        "case_params.sample.grains": 12, "case_params.radius_step": 0.05,
+        "case_params.target_dissolved": 0.3,
+    })  # fmt: skip
+    whole = pfdem.run(config, tmp_path / "whole.nc")
+    case = pfdem.case("disk_dissolution")
+    driver.start(case, config, case.build(config), tmp_path / "cut.nc", {})
+    resumed = pfdem.resume(tmp_path / "cut.nc")
+    assert resumed.sizes["iteration"] == whole.sizes["iteration"] > 2
+    for name in ("k0", "dissolved_fraction", "dem_steps"):
+        assert resumed[name].values.tolist() == whole[name].values.tolist(), name
+
+
 def test_a_sample_is_the_one_its_case_builds(tmp_path):
     config = pfdem.defaults("oedometer_acid", "quick", {"case_params.sample.grains": 20})
     made = pfdem.sample(config)

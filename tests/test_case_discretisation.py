@@ -9,9 +9,9 @@ from scipy import stats
 
 from pfdem.cases import discretisation
 from pfdem.cases.discretisation.overlap_study import overlap_test
-from pfdem.cli import resolve
 from pfdem.config import ConfigError
 from pfdem.geometry import polygon
+from pfdem.resolution import resolve
 
 R = 350e-6
 

@@ -116,13 +116,13 @@ def test_resume_from_checkpoint_is_identical(built, config, tmp_path):
 def test_run_file_has_a_k0_series(built, config, tmp_path):
     """Driving the case writes a run file whose k0 series is the case's record of each
     iteration, bit for bit (the build and three steps)."""
-    from pfdem import cli
+    from pfdem import driver
     from pfdem.io import netcdf
 
     short = dataclasses.replace(config, run=RunParams(seed=3, max_iterations=3))
     path = tmp_path / "run.nc"
-    cli.start(case, short, built, path, {})
-    cli.execute(case, short, built, path, quiet=True)
+    driver.start(case, short, built, path, {})
+    driver.execute(case, short, built, path, quiet=True)
     k0 = netcdf.open_run(path)["k0"].values
     states = [built]
     for _ in range(3):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import assert_same_records, kill_and_resume, pfdem
 
-from pfdem import cli
+from pfdem import resolution
 from pfdem.cases import oedometer_acid
 from pfdem.geometry import polygon
 from pfdem.io import schema
@@ -25,7 +25,7 @@ SMALL = [
 
 @pytest.fixture(scope="module")
 def config():
-    return cli.resolve("oedometer_acid", "quick", SMALL)
+    return resolution.resolve("oedometer_acid", "quick", SMALL)
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 from conftest import assert_same_records, iterate, kill_and_resume, pfdem
 from scipy import ndimage
 
-from pfdem import cli, dem
+from pfdem import dem, resolution
 from pfdem import phasefield as pf
 from pfdem.cases import pressure_solution_multigrain as ps
 from pfdem.config import ConfigError, MaterialParams
@@ -37,7 +37,7 @@ PER_GRAIN = tuple(f"grain_sphericity_{k}" for k in INDICES)
 @pytest.fixture(scope="module")
 def short_run():
     """Six iterations of the quick profile (8 grains), kept in memory."""
-    config = cli.resolve(CASE, "quick", ["run.max_iterations=6"])
+    config = resolution.resolve(CASE, "quick", ["run.max_iterations=6"])
     return config, iterate(ps, config, 6)
 
 
@@ -55,7 +55,7 @@ def test_the_calibration_pair_is_pressed_by_its_force_and_sits_at_the_level():
     """The calibration pair of two mean disks under F: outlines overlapping by δ with
     k·δ^{3/2} = F, centred on the mesh, U = (2/5)·k·δ^{5/2}, and the α that puts its peak E_mec
     at the level; a mesh too small for the pair is refused in one line."""
-    config = cli.resolve(CASE, "quick")
+    config = resolution.resolve(CASE, "quick")
     material, r, force, level = config.material, 350e-6, 68.6, 0.06
     m = strategy.mesh((0.0, 2e-3, 0.0, 3e-3), config.phasefield, (48e-6, 48e-6))
     cal = strategy.pressed_calibration(m, material, r, force, 80, level)

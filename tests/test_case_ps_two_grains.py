@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import assert_same_records, iterate, kill_and_resume, pfdem
 
-from pfdem import cli
+from pfdem import driver, resolution
 from pfdem import phasefield as pf
 from pfdem.cases import pressure_solution_two_grains as ps
 from pfdem.coupling import pf_to_dem, pressure_solution
@@ -34,7 +34,7 @@ LISTED = (
 @pytest.fixture(scope="module")
 def short_run():
     """Eight iterations of the quick profile, kept in memory."""
-    config = cli.resolve(CASE, "quick", ["run.max_iterations=8"])
+    config = resolution.resolve(CASE, "quick", ["run.max_iterations=8"])
     return config, iterate(ps, config, 8)
 
 
@@ -129,8 +129,8 @@ def test_run_file_holds_the_fields_of_each_snapshot(tmp_path):
     run = tmp_path / "r.nc"
     pfdem("run", str(config), "-o", str(run), "-q")
     ds = netcdf.open_run(run)
-    state, _ = checkpoint.load(cli.checkpoint_path(run), ps.State)
-    ctx = ps.mesh(cli.load_config(config.read_text())).ctx
+    state, _ = checkpoint.load(driver.checkpoint_path(run), ps.State)
+    ctx = ps.mesh(resolution.load_config(config.read_text())).ctx
     assert ds["x"].attrs["units"] == "m" and ds["y"].attrs["units"] == "m"
     np.testing.assert_array_equal(ds["x"].values, ctx.xs)
     np.testing.assert_array_equal(ds["y"].values, ctx.ys)

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from pfdem import cases
-from pfdem.cli import resolve
 from pfdem.config import ConfigError
 from pfdem.io import netcdf
+from pfdem.resolution import resolve
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "stepped_loading"
 

@@ -9,7 +9,7 @@ import sys
 import pytest
 from conftest import assert_same_records, kill_and_resume, pfdem, rewrite_member
 
-from pfdem import cli
+from pfdem import cli, driver
 from pfdem.io import netcdf
 
 
@@ -24,7 +24,7 @@ def test_defaults_run_info(tmp_path, tiny_config):
     assert not run.parent.exists()
     pfdem("run", str(tiny_config), "-o", str(run), "-q", "--mkdir")
     assert sorted(p.name for p in run.parent.iterdir()) == ["r.ckpt.npz", "r.nc"]
-    assert cli.checkpoint_path(run).stat().st_mode == run.stat().st_mode
+    assert driver.checkpoint_path(run).stat().st_mode == run.stat().st_mode
     ds = netcdf.open_run(run)
     assert ds.sizes["iteration"] > 1
     assert ds.attrs["config"].startswith("case: disk_dissolution")
@@ -90,7 +90,7 @@ def test_killed_run_resumes_to_identical_records(tmp_path, tiny_config):
     """A run killed mid-way and resumed writes exactly the records of an uninterrupted run."""
     whole, resumed = kill_and_resume(tiny_config, "pfdem.cases.disk_dissolution", 2, tmp_path)
     assert_same_records(whole, resumed)
-    assert cli.checkpoint_path(tmp_path / "killed.nc").exists()
+    assert driver.checkpoint_path(tmp_path / "killed.nc").exists()
     created, resumed_line = resumed.attrs["history"].splitlines()
     assert "created by pfdem" in created and "resumed at iteration 2" in resumed_line
 
@@ -204,7 +204,7 @@ def test_checkpoints_are_never_shared_or_silently_replaced(tmp_path, tiny_config
 
     run = tmp_path / "r.nc"
     pfdem("run", str(tiny_config), "-o", str(run), "-q")
-    ckpt = cli.checkpoint_path(run)
+    ckpt = driver.checkpoint_path(run)
     done = pfdem("run", str(tiny_config), "-o", str(tmp_path / "r.h5"), "--force", check=False)
     assert done.returncode == 2 and "is the checkpoint of" in done.stderr
     shutil.move(run, tmp_path / "elsewhere.nc")
@@ -226,7 +226,7 @@ def test_resume_from_a_checkpoint_with_a_bad_member_is_a_one_line_error(tmp_path
 
     run = tmp_path / "r.nc"
     pfdem("run", str(tiny_config), "-o", str(run), "-q")
-    ckpt = cli.checkpoint_path(run)
+    ckpt = driver.checkpoint_path(run)
     good = ckpt.read_bytes()
     with np.load(ckpt) as archive:
         g = archive["state.grains.mass"].shape[0]
@@ -273,7 +273,7 @@ def test_kills_at_random_moments_of_the_start_leave_a_run_that_completes(tmp_pat
         child.kill()
         assert child.wait() in (0, -9)
         left = ("finished" if child.returncode == 0
-                else "resumable" if cli.checkpoint_path(run).exists()
+                else "resumable" if driver.checkpoint_path(run).exists()
                 else "restartable" if run.exists() else "nothing")  # fmt: skip
         if left == "resumable":
             pfdem("resume", str(run), "-q")
@@ -346,17 +346,17 @@ def test_progress_bar_fits_80_columns_with_its_figures_in_order():
     out = io.StringIO()
     record = {"iteration": 1234, "k0": 0.41234, "time": 12345.678, "vertical_strain": 0.0123,
               "dissolved_fraction": 0.1534}  # fmt: skip
-    with cli.progress_bar(0.1, file=out, ncols=80, mininterval=0) as bar:
+    with driver.progress_bar(0.1, file=out, ncols=80, mininterval=0) as bar:
         for done in (0.25, 0.5, 0.999):
             bar.update(round(1000 * done) - bar.n)
-            bar.set_description_str(cli._bar_figures(record, not_converged=12))
+            bar.set_description_str(driver._bar_figures(record, not_converged=12))
     lines = [line.rstrip() for line in out.getvalue().replace("\n", "\r").split("\r") if line]
     assert lines and all(len(line) <= 80 for line in lines), lines
     last = lines[-1]
     assert re.fullmatch(
         r"k0 0\.412 · dissolved 0\.153 · 12 not conv\. · it 1234 \|.{10,}\| 100 % ETA \S+", last
     ), last
-    time_only = cli._bar_figures({"iteration": 3, "time": 1.5e4, "vertical_strain": 0.002}, 0)
+    time_only = driver._bar_figures({"iteration": 3, "time": 1.5e4, "vertical_strain": 0.002}, 0)
     assert time_only == "t 1.5e+04 s · strain 0.002 · 0 not conv. · it 3"
 
 
@@ -385,16 +385,16 @@ def test_an_empty_numba_cache_is_announced(tmp_path, monkeypatch, caplog):
     of the DEM kernels it says nothing."""
     import types
 
-    monkeypatch.setattr(cli, "kernels", types.SimpleNamespace(__file__=str(tmp_path / "kernels.py")))
-    monkeypatch.setattr(cli.numba.config, "CACHE_DIR", "")
+    monkeypatch.setattr(driver, "kernels", types.SimpleNamespace(__file__=str(tmp_path / "kernels.py")))
+    monkeypatch.setattr(driver.numba.config, "CACHE_DIR", "")
     with caplog.at_level("INFO", logger="pfdem"):
-        cli._announce_compilation()
+        driver._announce_compilation()
     assert "compiling the numba kernels, once for this installation" in caplog.text
     (tmp_path / "__pycache__").mkdir()
     (tmp_path / "__pycache__" / "kernels.relax_stage-120.py311.nbi").write_bytes(b"")
     caplog.clear()
     with caplog.at_level("INFO", logger="pfdem"):
-        cli._announce_compilation()
+        driver._announce_compilation()
     assert caplog.text == ""
 
 
@@ -403,7 +403,7 @@ def test_compile_runs_one_iteration_of_every_built_in_case(tmp_path, monkeypatch
     leaves nothing behind in the working folder."""
     monkeypatch.chdir(tmp_path)
     done = pfdem("compile")
-    assert set(cli.COMPILE_RUNS) == {n for n in cli.cases.available() if n != "stepped_loading"}
-    assert done.stderr.count("compiling the kernels of ") == len(cli.COMPILE_RUNS)
+    assert set(driver.COMPILE_RUNS) == {n for n in driver.cases.available() if n != "stepped_loading"}
+    assert done.stderr.count("compiling the kernels of ") == len(driver.COMPILE_RUNS)
     assert re.fullmatch(r"numba kernels compiled and cached in [\d.]+ (s|min)\n", done.stdout)
     assert list(tmp_path.iterdir()) == []

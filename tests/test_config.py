@@ -9,7 +9,7 @@ import pytest
 
 from pfdem import cases
 from pfdem import config as cfg
-from pfdem.cli import resolve
+from pfdem.resolution import resolve
 
 
 def load(text: str) -> cfg.Config:

@@ -10,8 +10,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from pfdem import cli
 from pfdem import config as cfg
+from pfdem import resolution
 
 scalars = st.one_of(
     st.none(), st.booleans(), st.integers(min_value=-(2**70), max_value=2**70),
@@ -27,7 +27,7 @@ OUTCOMES = {"valid": 0, "error": 0}
 
 
 def _defaults(case: str) -> dict:
-    return cfg.safe_load(cfg.dumps(cli.resolve(case), commented=False))
+    return cfg.safe_load(cfg.dumps(resolution.resolve(case), commented=False))
 
 
 @pytest.mark.parametrize("case", ["disk_dissolution", "oedometer_acid", "pressure_solution_two_grains",
@@ -54,7 +54,7 @@ def test_mutated_config_loads_or_fails_in_one_line(case, data):
             config[section][data.draw(st.sampled_from(keys))] = data.draw(values)
     text = yaml.safe_dump(config, allow_unicode=True)
     try:
-        loaded = cli.load_config(text)
+        loaded = resolution.load_config(text)
     except cfg.ConfigError as err:
         assert "\n" not in str(err)
         OUTCOMES["error"] += 1

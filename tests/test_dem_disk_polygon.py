@@ -177,11 +177,11 @@ def test_a_mixed_sample_with_exact_undissolvable_disks_is_built_and_relaxes():
     """undissolvable_shape: disk, 24 grains of disks and squares: the undissolvable grains
     are exact disks of their drawn radii (closed-form mass), the squares polygons, and both
     loadings and a relaxation with friction converge."""
-    from pfdem import cli
+    from pfdem import resolution
     from pfdem.cases import oedometer_acid
     from pfdem.state import UNDISSOLVABLE
 
-    config = cli.resolve("oedometer_acid", "quick", [
+    config = resolution.resolve("oedometer_acid", "quick", [
         "case_params.sample.grains=24", "case_params.sample.undissolvable_shape=disk",
         "run.max_iterations=1",
     ])  # fmt: skip

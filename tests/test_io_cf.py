@@ -9,7 +9,7 @@ import pytest
 from conftest import TINY, pfdem
 
 from analysis.gather import gather
-from pfdem import cli
+from pfdem import cli, resolution
 from pfdem.io import netcdf
 
 COLUMNS = {"seed": "run.seed", "grains": "case_params.sample.grains",
@@ -23,7 +23,7 @@ def runs(tmp_path_factory):
     paths = []
     for seed in range(3):
         config = folder / f"c{seed}.yaml"
-        text = cli.cfg.dumps(cli.resolve("disk_dissolution", None, [*TINY, f"run.seed={seed}"]))
+        text = cli.cfg.dumps(resolution.resolve("disk_dissolution", None, [*TINY, f"run.seed={seed}"]))
         config.write_text(text)
         paths.append(folder / f"r{seed}.nc")
         assert cli.main(["run", str(config), "-o", str(paths[-1]), "-q"]) == 0
@@ -84,7 +84,7 @@ def test_run_file_is_cf_tidy_and_carries_its_parameters(runs):
     assert run.attrs["run_seed"] == 1 and run.attrs["case_params_sample_grains"] == 12
     grains = netcdf.parameter(run, "case_params_sample_grains")
     assert grains.values == 12 and grains.attrs["units"] == "1"
-    resolved = cli.resolve("disk_dissolution", None, [*TINY, "run.seed=0"])
+    resolved = resolution.resolve("disk_dissolution", None, [*TINY, "run.seed=0"])
     assert netcdf.parameter(run, "dem_friction_grain_grain").values == (
         resolved.dem.friction_grain_grain)
     assert "units" not in netcdf.parameter(run, "case_params_sample_preparation").attrs

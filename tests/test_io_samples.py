@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 from conftest import pfdem
 
-from pfdem import cli
+from pfdem import resolution
 from pfdem.cases import disk_dissolution, oedometer_acid
 from pfdem.config import ConfigError, DEMParams, MaterialParams, SampleParams
 from pfdem.dem import sample
@@ -37,7 +37,7 @@ def _disk_file(made, path):
 
 def test_given_disks_are_loaded_in_the_box_of_their_extent(loaded, tmp_path):
     path = _disk_file(loaded, tmp_path / "disks.csv")
-    config = cli.resolve("disk_dissolution", None, [f"case_params.sample.file={path}"])
+    config = resolution.resolve("disk_dissolution", None, [f"case_params.sample.file={path}"])
     state = disk_dissolution.build(config)
     g = loaded.grains
     assert state.grains.count == 24 and state.relaxation.converged
@@ -58,7 +58,7 @@ def test_given_outlines_keep_their_kinds_and_run_the_acid_case(loaded, tmp_path)
             for k in range(g.count) for a in angle]  # fmt: skip
     path = tmp_path / "outlines.csv"
     pd.DataFrame(rows).to_csv(path, index=False)
-    config = cli.resolve("oedometer_acid", "quick", [f"case_params.sample.file={path}"])
+    config = resolution.resolve("oedometer_acid", "quick", [f"case_params.sample.file={path}"])
     state = oedometer_acid.build(config)
     assert state.grains.count == 24 and len(state.dissolvable_ids) == int((g.kind == 1).sum())
     after = oedometer_acid.step(state, config)
@@ -122,5 +122,5 @@ def test_a_relative_sample_file_is_read_from_the_config_folder(loaded, tmp_path,
         "number of grains, of the sample file (the config's 60 unused)"
     )
     with pytest.raises(ConfigError, match="^no sample file disks.csv$"):  # Python: from the cwd
-        disk_dissolution.build(cli.resolve("disk_dissolution", None,
+        disk_dissolution.build(resolution.resolve("disk_dissolution", None,
                                            ["case_params.sample.file=disks.csv"]))  # fmt: skip

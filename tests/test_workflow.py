@@ -18,8 +18,8 @@ import xarray as xr
 import yaml
 from conftest import assert_same_records, pfdem
 
-from pfdem import cli
 from pfdem import config as cfg
+from pfdem import driver, resolution
 from pfdem.io import netcdf
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -143,8 +143,8 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
         elif kind == "resumable":
             log = (work / "logs/smoke" / name / "run.log").read_text()
             assert f"resuming {Path('results/smoke/runs', name, 'working/run.nc')} at iteration" in log
-            reference = cli.run(
-                cli.load_config((runs / name / "config.yaml").read_text()), tmp_path / f"{name}.nc",
+            reference = driver.run(
+                resolution.load_config((runs / name / "config.yaml").read_text()), tmp_path / f"{name}.nc",
                 quiet=True,
             )  # fmt: skip
             assert_same_records(netcdf.open_run(reference), netcdf.open_run(runs / name / "run.nc"))
@@ -185,7 +185,7 @@ def test_on_slurm_a_run_three_time_limits_long_finishes_across_jobs(tmp_path):
     Takes 8 to 12 minutes."""
     sets = {"case_params.radius_step": 0.0001, "case_params.target_dissolved": 0.99}
     config = tmp_path / "timed.yaml"
-    config.write_text(cfg.dumps(cli.resolve("disk_dissolution", assignments=[
+    config.write_text(cfg.dumps(resolution.resolve("disk_dissolution", assignments=[
         "case_params.sample.grains=12", "case_params.dissolvable_fraction=0.25",
         "run.max_iterations=100", *(f"{k}={v}" for k, v in sets.items()),
     ])))  # fmt: skip

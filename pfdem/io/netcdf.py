@@ -41,7 +41,6 @@ import netCDF4
 import numpy as np
 import xarray as xr
 
-from pfdem import __version__
 from pfdem.io.schema import (
     CONTACT,
     FIELD_GRID,
@@ -57,6 +56,7 @@ from pfdem.io.schema import (
     Y,
     var,
 )
+from pfdem.version import __version__
 
 REFERENCES = (
     "Sac-Morane A., Veveakis M., Rattez H. (2024) A Phase-Field Discrete Element Method to "
