@@ -86,6 +86,21 @@ class Contacts:
 
 
 @dataclass(frozen=True, slots=True)
+class Given:
+    """Grains given by the user (a sample file, :func:`pfdem.io.samples.read`): disks or
+    polygon outlines, with kinds; the sample builder takes them in place of drawn ones."""
+
+    kind: np.ndarray  # (G,) int, UNDISSOLVABLE or DISSOLVABLE
+    position: np.ndarray | None = None  # (G, 2) m, disk centres
+    radius: np.ndarray | None = None  # (G,) m, disk radii
+    outlines: np.ndarray | None = None  # (G, V, 2) m, counter-clockwise world outlines
+
+    @property
+    def count(self) -> int:
+        return int(self.kind.shape[0])
+
+
+@dataclass(frozen=True, slots=True)
 class Fields:
     """Phase-field unknowns on the N = ny·nx mesh nodes, in image order.
 

@@ -203,12 +203,12 @@ def test_a_given_disk_sample_keeps_its_undissolvable_grains_exact_disks():
     their given radii with m = σπR², the dissolvable ones 40-gons, both loadings converged."""
     from pfdem.config import SampleParams
     from pfdem.dem import sample
-    from pfdem.state import DISSOLVABLE, UNDISSOLVABLE
+    from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Given
 
     r = np.array([3e-4, 2.6e-4, 2.8e-4] * 4)
     x, y = np.meshgrid(np.arange(4) * 6.2e-4, np.arange(3) * 6.2e-4)
     kind = np.where(np.arange(12) % 3 == 0, DISSOLVABLE, UNDISSOLVABLE)
-    given = sample.Given(kind=kind, position=np.stack([x.ravel(), y.ravel()], axis=1) + 3e-4,
+    given = Given(kind=kind, position=np.stack([x.ravel(), y.ravel()], axis=1) + 3e-4,
                          radius=r)  # fmt: skip
     made = sample.from_grains(MAT, DEMParams(), np.random.default_rng(0),
                               SampleParams(undissolvable_shape="disk"), given, n_vertices=40)  # fmt: skip

@@ -52,7 +52,7 @@ from pfdem.dem.measure import measure
 from pfdem.dem.walls import oedometer
 from pfdem.geometry import polygon
 from pfdem.resources import GRAIN_BYTES_PER_VERTEX, check_fits
-from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Contacts, Given, Grains, Walls
 
 log = logging.getLogger(__name__)
 
@@ -72,20 +72,6 @@ class Sample:
     def converged(self) -> bool:
         """Every loading reached equilibrium."""
         return all(s.converged for s in self.stages)
-
-
-@dataclass(frozen=True, slots=True)
-class Given:
-    """Grains given by the user (a sample file): disks or polygon outlines, with kinds."""
-
-    kind: np.ndarray  # (G,) int, UNDISSOLVABLE or DISSOLVABLE
-    position: np.ndarray | None = None  # (G, 2) m, disk centres
-    radius: np.ndarray | None = None  # (G,) m, disk radii
-    outlines: np.ndarray | None = None  # (G, V, 2) m, counter-clockwise world outlines
-
-    @property
-    def count(self) -> int:
-        return int(self.kind.shape[0])
 
 
 def class_counts(n: int, fractions: np.ndarray) -> np.ndarray:

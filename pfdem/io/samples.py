@@ -22,9 +22,8 @@ import numpy as np
 import pandas as pd
 
 from pfdem.config import ConfigError
-from pfdem.dem.sample import Given
 from pfdem.geometry import polygon
-from pfdem.state import DISSOLVABLE, UNDISSOLVABLE
+from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Given
 
 KINDS = {"0": UNDISSOLVABLE, "1": DISSOLVABLE, "undissolvable": UNDISSOLVABLE,
          "dissolvable": DISSOLVABLE}  # fmt: skip
