@@ -88,7 +88,8 @@ def test_packed_sample_top_force_on_target(packed):
     assert 0.5 <= m.height / m.width <= 0.65
     assert m.compacity_net < m.compacity
     assert m.contacts_uu + m.contacts_ud + m.contacts_dd == (packed.contacts.j >= 0).sum()
-    assert 3.0 < m.coordination < 4.5
+    pairs = (packed.contacts.j >= 0).sum()
+    assert m.coordination == 2.0 * pairs / packed.grains.count  # Z = 2·C_gg/G
 
 
 def test_overlap_free_compacity_counts_a_lens_once():

@@ -38,13 +38,38 @@ def test_lint():
     assert done.returncode == 0, done.stdout + done.stderr
 
 
+def _expected_jobs(profile_file: str) -> dict[str, int]:
+    """The jobs of each rule a campaign set plans, counted from its campaigns' definitions and
+    run sheets: one resolve_config and simulate per row of the profile, one figure per figure,
+    the summary, Andrade and picture rules where declared, one reproduction."""
+    chosen = yaml.safe_load((ROOT / "campaigns" / profile_file).read_text())
+    jobs = dict.fromkeys(["all", "reproduction"], 1)
+    for name in chosen["campaigns"]:
+        spec = yaml.safe_load((ROOT / "campaigns" / name / "campaign.yaml").read_text())
+        rows = (ROOT / "campaigns" / name / "runs.tsv").read_text().splitlines()[1:]
+        count = {
+            "run_sheet": 1, "gather": 1, "figure": len(spec.get("figures", [])),
+            "resolve_config": sum(r.split("\t")[0] == chosen["profile"] for r in rows),
+            "summary": int("summary" in spec), "andrade": int("andrade" in spec),
+            "configuration": int(bool(spec.get("pictures"))),
+            "movie": int(bool(spec.get("pictures"))),
+        }  # fmt: skip
+        count["simulate"] = count["resolve_config"]
+        for rule, n in count.items():
+            jobs[rule] = jobs.get(rule, 0) + n
+    return {rule: n for rule, n in jobs.items() if n}
+
+
 @pytest.mark.parametrize("profile", PROFILES)
 def test_dry_run_plans_every_campaign(profile):
-    """Every rule is planned, whatever results/ already holds (--forceall: the README's main
-    job may have run in this clone before the tests)."""
+    """Every rule is planned as many times as the campaigns' sheets and definitions say,
+    whatever results/ already holds (--forceall: the README's main job may have run in this
+    clone before the tests)."""
     done = snakemake("-n", "--forceall", "--configfile", f"campaigns/{profile}", "--quiet", "rules")
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "simulate" in done.stdout + done.stderr
+    table = (done.stdout + done.stderr).split("Job stats:")[1].split("total")[0]
+    planned = {rule: int(n) for rule, n in re.findall(r"^(\w+)\s+(\d+)$", table, re.M)}
+    assert planned == _expected_jobs(profile)
 
 
 def test_smoke_campaign_runs_every_rule(tmp_path):
@@ -61,8 +86,12 @@ def test_smoke_campaign_runs_every_rule(tmp_path):
     gathered = xr.load_dataset(results / "gathered.nc")
     sheet = (results / "runs.tsv").read_text().splitlines()
     assert gathered.sizes["run"] == len(sheet) - 1
-    for png in (results / "figures").glob("*.png"):
-        assert png.stat().st_size > 10_000
+    for name in yaml.safe_load((ROOT / "campaigns/smoke.yaml").read_text())["campaigns"]:
+        spec = yaml.safe_load((ROOT / "campaigns" / name / "campaign.yaml").read_text())
+        drawn = sorted(p.name for p in (work / "elsewhere" / name / "figures").glob("*.png"))
+        assert drawn == sorted(f"{f['name']}.png" for f in spec["figures"]), name
+        assert all((work / "elsewhere" / name / "figures" / f).stat().st_size > 10_000
+                   for f in drawn)  # fmt: skip
     assert (results / "pictures/configuration.png").exists()
     summary = json.loads((results / "summary.json").read_text())
     assert summary["values"] == [12, 16] and summary["conclusion"]
