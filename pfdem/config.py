@@ -95,8 +95,8 @@ class DEMParams:
     dt_fraction: float = param(
         0.125,
         "1",
-        "time step as a fraction of the Rayleigh critical time step (at most 0.2: the 20-grain "
-        "quick acid run converges 13 of 13 relaxations at 0.2, 12 at 0.25, 5 at 0.4, 0 at 0.5)",
+        "time step as a fraction of the Rayleigh critical time step (at most 0.2, where the "
+        "relaxations still converge: docs/measurements.md)",
         gt=0.0,
         le=0.2,
     )

@@ -101,7 +101,7 @@ def rate(shape: np.ndarray, params: PhaseFieldParams, e: float) -> np.ndarray:
     Beyond e = 16h/3 the travelling-wave speed no longer exists, but for the interval of one
     iteration the rebuilt profile moves at the same speed: its η = ½ level falls at
     L·6e·¼ = 1.5·L·e against a slope 1/w_slope, i.e. (3/(2√2))·L·e·√(κ/h), while the profile
-    itself barely changes (measured: 0.99 of the target reduction at fraction 96).
+    itself barely changes (docs/measurements.md, the front speed).
     """
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -146,11 +146,10 @@ def dissolve(
     gain : correction of the interval predicted from the front speed (the caller's running
         ratio of target to achieved reduction: the rebuilt cosine profile relaxes towards the
         tanh profile at the start of every interval, which the speed does not account for).
-    method : the rebuild profile (:func:`pfdem.coupling.dem_to_pf.rebuild`). The paper's
-        "radial" profile is wider than the equilibrium one wherever the boundary is oblique
-        to the rays (faces and corners of a square), relaxes, and then lags the prescribed
-        rate (measured: 13 % short on a square, 2.6 % on a disk); "signed_distance" keeps the
-        equilibrium width everywhere (within 2 % on both).
+    method : the rebuild profile (:func:`pfdem.coupling.dem_to_pf.rebuild`): the paper's
+        "radial" profile is too wide where the boundary is oblique to its rays, relaxes and
+        lags the prescribed rate; "signed_distance" keeps the equilibrium width (the
+        measurements: docs/measurements.md, acid rebuild profile).
     extraction : how the new outlines are read from the fields: "track" moves each polygon
         onto the new front edge by edge, keeping its corners (:func:`pfdem.coupling.pf_to_dem.
         track`); "contour" resamples the η = ½ contour, which rounds corners a little at every

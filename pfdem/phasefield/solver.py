@@ -14,14 +14,13 @@ ODEs by RK4 with c = c₀ − ΣΔη held exactly; D is the exact η diffusion f
 lumped Q1 operator) together with the solute diffusion (RKC2), the η-diffusion part of
 −Σ∂η/∂t added half before and half after it. Why: every sub-flow is exact or of order ≥ 2, so
 the step is second order without the front slow-down ~1/(1 + L·S·τ) of the stabilised
-semi-implicit scheme, and nothing needs a linear solve. Measured on the planar front at 8
-nodes per w_slope: −0.66 % velocity error at the default step (all but ~0.04 % of it from the
-mesh, second order in the spacing), −2.66 % at 4 nodes per w_slope. Every sub-step changes c
+semi-implicit scheme, and nothing needs a linear solve (its measured accuracy on the planar
+front: docs/measurements.md). Every sub-step changes c
 by exactly −Σ of its Δη at each node, η diffusion keeps Σ M_L η and the RKC stages keep
 Σ M_L c, so Σ∫η_j + ∫c is conserved to round-off by the step.
 
 Default step τ = dt_factor / r with r = L(32h + 6(max|e_j| + χ·max|c|) + 1.5·P·χ) a bound
-on the fastest local rate (0.2/r: time error ~0.05 % of the front speed); a step with τ·r > 5
+on the fastest local rate; a step with τ·r > 5
 is refused (RK4 limit of the half-step). Controls: "fixed"; "levels" (paper §4: dt₀, dt₀/2,
 /4, /8 as the mean |E_d| on contact nodes crosses the three thresholds); "change" (step
 rejected and shrunk when max|Δη| exceeds ``max_change``, grown back towards dt₀ otherwise).
