@@ -30,6 +30,7 @@ module             what
 =================  ===========================================================================
 ``jit``            numba's options of every kernel
 ``records``        the named tuples of arrays and the status codes
+``algebra``        the inlined heights and rotations written out everywhere else
 ``law``            the contact law: Hertz, damping, Mindlin, Coulomb (``contact_law``)
 ``polygons``       polygon–polygon contacts: supports, crests, common plane (``polygon_pair``)
 ``disks``          disk–polygon contacts: the nearest feature (``disk_polygon``)

@@ -46,6 +46,7 @@ import math
 
 import numpy as np
 
+from pfdem.dem.kernels.algebra import against, height, place, rotate, unrotate
 from pfdem.dem.kernels.jit import compiled, inlined
 
 # exterior angle (rad) above which a corner is sharp: the common-plane search then keeps
@@ -65,15 +66,15 @@ def _support(shape, g, dx, dy, k):
     if k < 0:
         best = -np.inf
         for m in range(nv):
-            v = shape[g, m, 0] * dx + shape[g, m, 1] * dy
+            v = height(shape, g, m, dx, dy)
             if v > best:
                 best, k = v, m
         return k
     kn = k + 1 if k + 1 < nv else 0
     kp = k - 1 if k > 0 else nv - 1
-    v = shape[g, k, 0] * dx + shape[g, k, 1] * dy
-    vn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
-    vp = shape[g, kp, 0] * dx + shape[g, kp, 1] * dy
+    v = height(shape, g, k, dx, dy)
+    vn = height(shape, g, kn, dx, dy)
+    vp = height(shape, g, kp, dx, dy)
     if v >= vn and v >= vp:
         return k
     step = 1 if vn > vp else nv - 1
@@ -82,7 +83,7 @@ def _support(shape, g, dx, dy, k):
         kn = k + step
         if kn >= nv:
             kn -= nv
-        vn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
+        vn = height(shape, g, kn, dx, dy)
         if vn <= v:
             return k
         k, v = kn, vn
@@ -95,17 +96,10 @@ def _near_top(shape, g, k, dx, dy, top, tau):
     not, no other vertex is (heights fall away from the support of a convex outline)."""
     nv = shape.shape[1]
     kn = k + 1 if k + 1 < nv else 0
-    if shape[g, kn, 0] * dx + shape[g, kn, 1] * dy > top - tau:
+    if height(shape, g, kn, dx, dy) > top - tau:
         return True
     kp = k - 1 if k > 0 else nv - 1
-    return shape[g, kp, 0] * dx + shape[g, kp, 1] * dy > top - tau
-
-
-@compiled
-def _world(shape, g, k, px, py, c, s):
-    """World coordinates of vertex k of grain g at position (px, py), angle (cos c, sin s)."""
-    x, y = shape[g, k, 0], shape[g, k, 1]
-    return px + c * x - s * y, py + s * x + c * y
+    return height(shape, g, kp, dx, dy) > top - tau
 
 
 @compiled
@@ -172,7 +166,7 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
     """
     prev, nxt = corner[g, k, 0], corner[g, k, 1]
     first = k if corner[g, nxt, 0] == k else prev  # k inside a straight side: one of its ends
-    top = shape[g, first, 0] * dx + shape[g, first, 1] * dy
+    top = height(shape, g, first, dx, dy)
     work[14, 0], work[14, 3], work[14, 4] = top, shape[g, first, 0], shape[g, first, 1]
     n, last = 1, first
     for side in range(2):
@@ -181,7 +175,7 @@ def _crest(shape, corner, work, g, k, dx, dy, tau):
             v = corner[g, v, 1 - side]
             if v == first or (side == 1 and v == last):
                 break
-            hv = shape[g, v, 0] * dx + shape[g, v, 1] * dy
+            hv = height(shape, g, v, dx, dy)
             if hv <= top - tau:
                 break
             work[14 + n, 0], work[14 + n, 3], work[14 + n, 4] = hv, shape[g, v, 0], shape[g, v, 1]
@@ -210,8 +204,8 @@ def _plane_normal(enorm, i, j, of_j, e, cr, sr):
     or of i; (cr, sr) is j's rotation relative to i."""
     if not of_j:
         return enorm[i, e, 0], enorm[i, e, 1]
-    ex, ey = enorm[j, e, 0], enorm[j, e, 1]
-    return -(cr * ex - sr * ey), -(sr * ex + cr * ey)
+    x, y = rotate(cr, sr, enorm[j, e, 0], enorm[j, e, 1])
+    return -x, -y
 
 
 # inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
@@ -257,35 +251,34 @@ def polygon_pair(
     nv = shape.shape[1]
     # j's placement and the trial normal in i's body frame
     wx, wy = pjx - pix, pjy - piy
-    ox, oy = ci * wx + si * wy, -si * wx + ci * wy
+    ox, oy = unrotate(ci, si, wx, wy)
     cr, sr = cj * ci + sj * si, sj * ci - cj * si
     keep = win >= 0 and gap > tau
     d = np.inf
     if keep:  # n = the kept plane
-        kw, ew = (0, win) if win < nv else (3, win - nv)
-        ux, uy = _plane_normal(enorm, i, j, kw == 3, ew, cr, sr)
+        kept_slot, kept_edge = (0, win) if win < nv else (3, win - nv)
+        ux, uy = _plane_normal(enorm, i, j, kept_slot == 3, kept_edge, cr, sr)
     else:
-        ux, uy = ci * nx + si * ny, -si * nx + ci * ny
+        ux, uy = unrotate(ci, si, nx, ny)
         ka = _support(shape, i, ux, uy, ka)
-        kb = _support(shape, j, -(cr * ux + sr * uy), sr * ux - cr * uy, kb)
-        x, y = shape[j, kb, 0], shape[j, kb, 1]
-        bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
+        dx, dy = against(cr, sr, ux, uy)
+        kb = _support(shape, j, dx, dy, kb)
+        bx, by = place(ox, oy, cr, sr, shape[j, kb, 0], shape[j, kb, 1])
         d = (shape[i, ka, 0] - bx) * ux + (shape[i, ka, 1] - by) * uy
         if d <= -tau:  # a separating axis, even for the blend
             px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
-            return (d, nx, ny, pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0,
-                    0.0, -1, 0.0)  # fmt: skip
-    count = bm = be = br = total = 0
+            px, py = place(pix, piy, ci, si, px, py)
+            return d, nx, ny, px, py, ka, kb, 1.0, 0.0, -1, 0.0
+    count = best_slot = best_edge = best_row = total = 0
     straight = settled = False
-    best = bqx = bqy = np.inf
-    bvar = 0.0
+    best = best_qx = best_qy = np.inf
+    best_var = 0.0
     for _ in range(2 * nv):  # δ does not grow from round to round; the cap only stops ties
-        best, bux, buy, bka, bkb = np.inf, ux, uy, ka, kb
+        best, best_ux, best_uy, best_ka, best_kb = np.inf, ux, uy, ka, kb
         # the candidate planes facing n, sorted by the lower bound (A − B)·c ≤ δ_c of their
         # overlap: once a bound is τ above the best overlap found, no later plane can blend
-        x, y = shape[j, kb, 0], shape[j, kb, 1]
-        abx = shape[i, ka, 0] - (ox + cr * x - sr * y)
-        aby = shape[i, ka, 1] - (oy + sr * x + cr * y)
+        bx, by = place(ox, oy, cr, sr, shape[j, kb, 0], shape[j, kb, 1])
+        abx, aby = shape[i, ka, 0] - bx, shape[i, ka, 1] - by
         count = 0
         straight = False
         last_x = last_y = 0.0
@@ -295,17 +288,18 @@ def polygon_pair(
         # sit) must be candidates, or the plane sticks at a wrong local minimum
         first_i, first_j = ka - 1, kb - 1
         if keep:
-            work[0, 1], work[0, 2], work[0, 5], work[0, 6], work[0, 7] = ux, uy, -np.inf, kw, ew
+            work[0, 1], work[0, 2], work[0, 5] = ux, uy, -np.inf
+            work[0, 6], work[0, 7] = kept_slot, kept_edge
             count = 1
         else:
             if wide:
                 kn, kp = ka + 1 if ka + 1 < nv else 0, ka - 1 if ka > 0 else nv - 1
-                hn = shape[i, kn, 0] * ux + shape[i, kn, 1] * uy
-                first_i -= 0 if hn > shape[i, kp, 0] * ux + shape[i, kp, 1] * uy else 1
-                dx, dy = -(cr * ux + sr * uy), sr * ux - cr * uy
+                hn = height(shape, i, kn, ux, uy)
+                first_i -= 0 if hn > height(shape, i, kp, ux, uy) else 1
+                dx, dy = against(cr, sr, ux, uy)
                 kn, kp = kb + 1 if kb + 1 < nv else 0, kb - 1 if kb > 0 else nv - 1
-                hn = shape[j, kn, 0] * dx + shape[j, kn, 1] * dy
-                first_j -= 0 if hn > shape[j, kp, 0] * dx + shape[j, kp, 1] * dy else 1
+                hn = height(shape, j, kn, dx, dy)
+                first_j -= 0 if hn > height(shape, j, kp, dx, dy) else 1
             for m in range(6):
                 if not wide and (m == 2 or m == 5):
                     continue
@@ -338,62 +332,64 @@ def polygon_pair(
             e1 = e + 1 if e + 1 < nv else 0
             # the other grain's deepest vertex beyond the plane: its support along d
             if m < 3:  # j, d = −c in j's frame
-                g, kk, dx, dy = j, kb, -(cr * cx + sr * cy), sr * cx - cr * cy
+                g, deep = j, kb
+                dx, dy = against(cr, sr, cx, cy)
             else:  # i, d = c
-                g, kk, dx, dy = i, ka, cx, cy
-            kk = _support(shape, g, dx, dy, kk)
-            x, y = shape[g, kk, 0], shape[g, kk, 1]
+                g, deep, dx, dy = i, ka, cx, cy
+            deep = _support(shape, g, dx, dy, deep)
+            x, y = shape[g, deep, 0], shape[g, deep, 1]
             h, var = x * dx + y * dy, 0.0
-            if tau > 0.0 and _near_top(shape, g, kk, dx, dy, h, tau):
+            if tau > 0.0 and _near_top(shape, g, deep, dx, dy, h, tau):
                 # blend with the corners within τ (the usual two of them inline)
-                kn = kk + 1 if kk + 1 < nv else 0
-                kp = kk - 1 if kk > 0 else nv - 1
-                hn = shape[g, kn, 0] * dx + shape[g, kn, 1] * dy
-                hp = shape[g, kp, 0] * dx + shape[g, kp, 1] * dy
+                kn = deep + 1 if deep + 1 < nv else 0
+                kp = deep - 1 if deep > 0 else nv - 1
+                hn = height(shape, g, kn, dx, dy)
+                hp = height(shape, g, kp, dx, dy)
                 near_n, near_p = hn > h - tau, hp > h - tau
                 o, ho, side = (kn, hn, 1) if near_n else (kp, hp, 0)
                 simple = not (near_n and near_p)
-                simple = simple and corner[g, kk, side] == o and corner[g, o, 1 - side] == kk
+                simple = simple and corner[g, deep, side] == o and corner[g, o, 1 - side] == deep
                 if simple:
                     top, w = _soft_pair(h, ho, tau)
                     oo = corner[g, o, side]
-                    simple = shape[g, oo, 0] * dx + shape[g, oo, 1] * dy <= top - tau
+                    simple = height(shape, g, oo, dx, dy) <= top - tau
                 if simple:
                     h = top
                     ex, ey = shape[g, o, 0] - x, shape[g, o, 1] - y
                     var = w * (1.0 - w) * (dx * ey - dy * ex) ** 2
                     x, y = x + (1.0 - w) * ex, y + (1.0 - w) * ey
                 else:
-                    h, x, y, var = _crest(shape, corner, work, g, kk, dx, dy, tau)
+                    h, x, y, var = _crest(shape, corner, work, g, deep, dx, dy, tau)
             # the plane passes through the ends e, e + 1 of its edge; the owner's support
             # moves there if it is not one of them
             if m < 3:
-                kac, kbc = (ka if ka == e or ka == e1 else e), kk
-                dc = shape[i, e, 0] * cx + shape[i, e, 1] * cy - (ox * cx + oy * cy) + h
-                qx = ox + cr * x - sr * y + 0.5 * dc * cx
-                qy = oy + sr * x + cr * y + 0.5 * dc * cy
+                cand_ka, cand_kb = (ka if ka == e or ka == e1 else e), deep
+                delta_c = height(shape, i, e, cx, cy) - (ox * cx + oy * cy) + h
+                qx, qy = place(ox, oy, cr, sr, x, y)
+                qx, qy = qx + 0.5 * delta_c * cx, qy + 0.5 * delta_c * cy
             else:
-                kac, kbc = kk, (kb if kb == e or kb == e1 else e)
-                bx, by = shape[j, e, 0], shape[j, e, 1]
-                dc = h - ((ox + cr * bx - sr * by) * cx + (oy + sr * bx + cr * by) * cy)
-                qx, qy = x - 0.5 * dc * cx, y - 0.5 * dc * cy
-            if dc < best:
-                best, bux, buy, bka, bkb, bqx, bqy, bvar = dc, cx, cy, kac, kbc, qx, qy, var
-                bm, be, br = m, e, r
-            work[r, 0], work[r, 3], work[r, 4], work[r, 6] = -dc, qx, qy, var
+                cand_ka, cand_kb = deep, (kb if kb == e or kb == e1 else e)
+                bx, by = place(ox, oy, cr, sr, shape[j, e, 0], shape[j, e, 1])
+                delta_c = h - (bx * cx + by * cy)
+                qx, qy = x - 0.5 * delta_c * cx, y - 0.5 * delta_c * cy
+            if delta_c < best:
+                best, best_ux, best_uy, best_ka, best_kb = delta_c, cx, cy, cand_ka, cand_kb
+                best_qx, best_qy, best_var = qx, qy, var
+                best_slot, best_edge, best_row = m, e, r
+            work[r, 0], work[r, 3], work[r, 4], work[r, 6] = -delta_c, qx, qy, var
         if best == np.inf:
             break
-        moved = bka != ka or bkb != kb
+        moved = best_ka != ka or best_kb != kb
         if wide and not moved:
             # the third edge was chosen by the heights along the trial normal: only if the
             # winner is the trial plane itself were both its neighbours candidates, else the
             # plane may still go down to the missing one
-            moved = bux * ux + buy * uy <= 1.0 - 1e-12
+            moved = best_ux * ux + best_uy * uy <= 1.0 - 1e-12
         if keep:  # the kept plane alone: done if the vertex beyond it stayed
             if not moved and best > 0.0:
                 break
             keep, moved = False, True  # else the search goes on from it
-        ux, uy, ka, kb = bux, buy, bka, bkb
+        ux, uy, ka, kb = best_ux, best_uy, best_ka, best_kb
         settled = not moved
         if settled or best <= -tau:
             break
@@ -401,9 +397,9 @@ def polygon_pair(
         x, y = shape[j, kb, 0], shape[j, kb, 1]
         px = 0.5 * (shape[i, ka, 0] + ox + cr * x - sr * y)
         py = 0.5 * (shape[i, ka, 1] + oy + sr * x + cr * y)
-        return (min(d, best), ci * ux - si * uy, si * ux + ci * uy,
-                pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, 1.0, 0.0,
-                -1, 0.0)  # fmt: skip
+        nx, ny = rotate(ci, si, ux, uy)
+        px, py = place(pix, piy, ci, si, px, py)
+        return min(d, best), nx, ny, px, py, ka, kb, 1.0, 0.0, -1, 0.0
     close = 0
     if tau > 0.0:
         for m in range(count):
@@ -415,22 +411,23 @@ def polygon_pair(
             # the other candidates: climbed, or their lower bound where the climb was skipped
             gap = np.inf
             for r in range(total):
-                if r != br:
+                if r != best_row:
                     gap = min(gap, -work[r, 0] if r < count else work[r, 5])
             # the owner's neighbour beyond the winner's other end, by the lower bound of its
             # overlap (X_e − B)·c: the plane through its own edge, B the other's support
-            e = be - 1 if (be - (first_i if bm < 3 else first_j)) % nv == 0 else be + 1
+            start = first_i if best_slot < 3 else first_j
+            e = best_edge - 1 if (best_edge - start) % nv == 0 else best_edge + 1
             e = e + nv if e < 0 else (e - nv if e >= nv else e)
-            kj, ki = (kb, e) if bm < 3 else (e, ka)
-            x, y = shape[j, kj, 0], shape[j, kj, 1]
-            bx, by = ox + cr * x - sr * y, oy + sr * x + cr * y
-            cx, cy = _plane_normal(enorm, i, j, bm >= 3, e, cr, sr)
+            kj, ki = (kb, e) if best_slot < 3 else (e, ka)
+            bx, by = place(ox, oy, cr, sr, shape[j, kj, 0], shape[j, kj, 1])
+            cx, cy = _plane_normal(enorm, i, j, best_slot >= 3, e, cr, sr)
             if cx * ux + cy * uy < 1.0 - 1e-12:  # not on the winner's straight side
                 gap = min(gap, (shape[i, ki, 0] - bx) * cx + (shape[i, ki, 1] - by) * cy) - best
-                win = be if bm < 3 else nv + be
+                win = best_edge if best_slot < 3 else nv + best_edge
     if close <= 1:  # the others are τ or more above: the plain minimum, nothing to blend
-        qx, qy = pix + ci * bqx - si * bqy, piy + si * bqx + ci * bqy
-        return best, ci * ux - si * uy, si * ux + ci * uy, qx, qy, ka, kb, 1.0, bvar, win, gap
+        qx, qy = place(pix, piy, ci, si, best_qx, best_qy)
+        nx, ny = rotate(ci, si, ux, uy)
+        return best, nx, ny, qx, qy, ka, kb, 1.0, best_var, win, gap
     if close == 2:  # the usual tie of two planes, in closed form (as in _soft_top)
         r1 = r2 = -1
         for m in range(count):
@@ -462,6 +459,6 @@ def polygon_pair(
     for m in range(count):
         t = (work[m, 4] - spy) * ux - (work[m, 3] - spx) * uy
         svar += work[m, 5] * t * t
-    return (d, ci * ux - si * uy, si * ux + ci * uy,
-            pix + ci * px - si * py, piy + si * px + ci * py, ka, kb, scale, svar,
-            -1, 0.0)  # fmt: skip
+    nx, ny = rotate(ci, si, ux, uy)
+    px, py = place(pix, piy, ci, si, px, py)
+    return d, nx, ny, px, py, ka, kb, scale, svar, -1, 0.0

@@ -15,11 +15,12 @@ import math
 import numpy as np
 from numba import prange
 
+from pfdem.dem.kernels.algebra import against, place, rotate, unrotate
 from pfdem.dem.kernels.disks import disk_polygon
 from pfdem.dem.kernels.jit import compiled, inlined, parallel
 from pfdem.dem.kernels.law import _rocking, contact_law, hertz_constant
 from pfdem.dem.kernels.neighbours import build_pairs
-from pfdem.dem.kernels.polygons import _support, _world, polygon_pair
+from pfdem.dem.kernels.polygons import _support, polygon_pair
 from pfdem.dem.kernels.records import NOT_FINITE, OK, TOO_MANY_PAIRS, PairState
 from pfdem.dem.kernels.walls import _servo, _walls_of
 from pfdem.state import DISK
@@ -64,22 +65,22 @@ def _pair(
         px = pos[i, 0] + (radius[i] - 0.5 * delta) * nx
         py = pos[i, 1] + (radius[i] - 0.5 * delta) * ny
     elif tag[i] == DISK or tag[j] == DISK:  # exact: the polygon's nearest feature
-        q, d, sign = (j, i, -1.0) if tag[i] == DISK else (i, j, 1.0)
-        c, s = cos_a[q], sin_a[q]
-        wx, wy = pos[d, 0] - pos[q, 0], pos[d, 1] - pos[q, 1]
+        poly, disk, sign = (j, i, -1.0) if tag[i] == DISK else (i, j, 1.0)
+        c, s = cos_a[poly], sin_a[poly]
+        wx, wy = pos[disk, 0] - pos[poly, 0], pos[disk, 1] - pos[poly, 1]
         k = support_first[p] if sign > 0.0 else support_second[p]
-        dist, ux, uy, qx, qy, k = disk_polygon(
-            shape, edge_normal, q, c * wx + s * wy, -s * wx + c * wy, k
-        )
+        cx, cy = unrotate(c, s, wx, wy)
+        dist, ux, uy, qx, qy, k = disk_polygon(shape, edge_normal, poly, cx, cy, k)
         if sign > 0.0:
             support_first[p] = k
         else:
             support_second[p] = k
-        delta = radius[d] - dist
+        delta = radius[disk] - dist
         # midway between the surfaces, δ/2 from the polygon's into it; n from i towards j
         qx, qy = qx - 0.5 * delta * ux, qy - 0.5 * delta * uy
-        px, py = pos[q, 0] + c * qx - s * qy, pos[q, 1] + s * qx + c * qy
-        nx, ny = sign * (c * ux - s * uy), sign * (s * ux + c * uy)
+        px, py = place(pos[poly, 0], pos[poly, 1], c, s, qx, qy)
+        nx, ny = rotate(c, s, ux, uy)
+        nx, ny = sign * nx, sign * ny
     else:
         tx, ty = normal[p, 0], normal[p, 1]
         if tx == 0.0 and ty == 0.0:
@@ -346,10 +347,10 @@ def overlaps(outline, body, motion, boundary, limit):
     built, worst, most = build_pairs(pos, body.bounding_radius, 0.0, limit, none)
     if worst >= 0:
         return e, e, f, worst, most
-    pi, pj = built.first, built.second
-    oi, oj, od = [], [], []
-    for p in range(pi.shape[0]):
-        i, j = pi[p], pj[p]
+    built_i, built_j = built.first, built.second
+    over_i, over_j, over_delta = [], [], []
+    for p in range(built_i.shape[0]):
+        i, j = built_i[p], built_j[p]
         dx, dy = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1]
         dist = math.sqrt(dx * dx + dy * dy)
         if dist == 0.0:
@@ -357,13 +358,12 @@ def overlaps(outline, body, motion, boundary, limit):
         elif tag[i] == DISK and tag[j] == DISK:
             delta = radius[i] + radius[j] - dist
         elif tag[i] == DISK or tag[j] == DISK:
-            q, d = (j, i) if tag[i] == DISK else (i, j)
-            c, s = math.cos(ang[q]), math.sin(ang[q])
-            wx, wy = pos[d, 0] - pos[q, 0], pos[d, 1] - pos[q, 1]
-            dist = disk_polygon(
-                shape, outline.edge_normal, q, c * wx + s * wy, -s * wx + c * wy, -1
-            )[0]
-            delta = radius[d] - dist
+            poly, disk = (j, i) if tag[i] == DISK else (i, j)
+            c, s = math.cos(ang[poly]), math.sin(ang[poly])
+            wx, wy = pos[disk, 0] - pos[poly, 0], pos[disk, 1] - pos[poly, 1]
+            cx, cy = unrotate(c, s, wx, wy)
+            dist = disk_polygon(shape, outline.edge_normal, poly, cx, cy, -1)[0]
+            delta = radius[disk] - dist
         else:
             delta = polygon_pair(
                 shape, outline.edge_normal, outline.corner, work, i, j,
@@ -372,9 +372,9 @@ def overlaps(outline, body, motion, boundary, limit):
                 -1, -1, -1, 0.0, 0.0, True,
             )[0]  # fmt: skip
         if delta > 0.0:
-            oi.append(i)
-            oj.append(j)
-            od.append(delta)
+            over_i.append(i)
+            over_j.append(j)
+            over_delta.append(delta)
     for a in range(g):
         c, s = math.cos(ang[a]), math.sin(ang[a])
         for w in range(wall_offset.shape[0]):
@@ -382,11 +382,13 @@ def overlaps(outline, body, motion, boundary, limit):
             if tag[a] == DISK:
                 delta = radius[a] - (pos[a, 0] * ux + pos[a, 1] * uy - wall_offset[w])
             else:
-                k = _support(shape, a, -(c * ux + s * uy), s * ux - c * uy, -1)
-                ax, ay = _world(shape, a, k, pos[a, 0], pos[a, 1], c, s)
+                dx, dy = against(c, s, ux, uy)
+                k = _support(shape, a, dx, dy, -1)
+                ax, ay = place(pos[a, 0], pos[a, 1], c, s, shape[a, k, 0], shape[a, k, 1])
                 delta = wall_offset[w] - (ax * ux + ay * uy)
             if delta > 0.0:
-                oi.append(a)
-                oj.append(-1 - w)
-                od.append(delta)
-    return np.array(oi, np.int64), np.array(oj, np.int64), np.array(od, np.float64), -1, 0
+                over_i.append(a)
+                over_j.append(-1 - w)
+                over_delta.append(delta)
+    first, second = np.array(over_i, np.int64), np.array(over_j, np.int64)
+    return first, second, np.array(over_delta, np.float64), -1, 0

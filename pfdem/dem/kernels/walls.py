@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+from pfdem.dem.kernels.algebra import against, place
 from pfdem.dem.kernels.jit import compiled, inlined
 from pfdem.dem.kernels.law import _rocking, contact_law, hertz_force, hertz_stiffness
 from pfdem.dem.kernels.polygons import _crest, _near_top, _support
@@ -70,7 +71,7 @@ def _walls_of(
             py = pos[a, 1] - (radius[a] - 0.5 * delta) * uy
         else:
             c, s = cos_a[a], sin_a[a]
-            dx, dy = -(c * ux + s * uy), s * ux - c * uy
+            dx, dy = against(c, s, ux, uy)
             k = _support(shape, a, dx, dy, support[a, w])
             support[a, w] = k
             bx, by = shape[a, k, 0], shape[a, k, 1]
@@ -82,8 +83,8 @@ def _walls_of(
             delta = wall_offset[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
             # at the (blended) deepest vertex, the gradient of U, moved halfway to
             # the wall (same torque: the force is normal to it)
-            px = pos[a, 0] + c * bx - s * by + 0.5 * delta * ux
-            py = pos[a, 1] + s * bx + c * by + 0.5 * delta * uy
+            px, py = place(pos[a, 0], pos[a, 1], c, s, bx, by)
+            px, py = px + 0.5 * delta * ux, py + 0.5 * delta * uy
         if delta <= 0.0:
             _wall_apart(a, w, active, spring, overlap, normal_force)
             continue
