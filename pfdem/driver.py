@@ -24,7 +24,6 @@ import time
 from contextlib import contextmanager
 from pathlib import Path
 
-import numba
 from tqdm import tqdm
 
 from pfdem import cases
@@ -419,18 +418,9 @@ COMPILE_RUNS = {
 """The smallest run of each built-in case: one iteration of each calls every numba kernel."""
 
 
-def _kernels_cached() -> bool:
-    """Whether numba's cache holds pfdem's DEM kernels (their index files, in the package's
-    ``__pycache__`` or under ``NUMBA_CACHE_DIR``)."""
-    folders = [Path(kernels.__file__).parent / "__pycache__"]
-    if numba.config.CACHE_DIR:
-        folders.append(Path(numba.config.CACHE_DIR))
-    return any(next(f.rglob("kernels.*.nbi"), None) for f in folders if f.is_dir())
-
-
 def _announce_compilation() -> None:
     """Say so when the run will first compile the numba kernels (an empty cache)."""
-    if not _kernels_cached():
+    if not kernels.cached():
         log.info(
             "compiling the numba kernels, once for this installation: 2 to 4 min on 2 cores "
             "before the first output ('pfdem compile' does it ahead)"

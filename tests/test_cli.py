@@ -383,15 +383,11 @@ def test_ctrl_c_names_the_next_command_for_where_the_run_stopped(tmp_path, tiny_
 def test_an_empty_numba_cache_is_announced(tmp_path, monkeypatch, caplog):
     """The first run of an installation says that it compiles; with the cache's index files
     of the DEM kernels it says nothing."""
-    import types
-
-    monkeypatch.setattr(driver, "kernels", types.SimpleNamespace(__file__=str(tmp_path / "kernels.py")))
-    monkeypatch.setattr(driver.numba.config, "CACHE_DIR", "")
+    monkeypatch.setattr(driver.kernels, "cache_folders", lambda: [tmp_path])
     with caplog.at_level("INFO", logger="pfdem"):
         driver._announce_compilation()
     assert "compiling the numba kernels, once for this installation" in caplog.text
-    (tmp_path / "__pycache__").mkdir()
-    (tmp_path / "__pycache__" / "kernels.relax_stage-120.py311.nbi").write_bytes(b"")
+    (tmp_path / "step.advance-120.py311.nbi").write_bytes(b"")
     caplog.clear()
     with caplog.at_level("INFO", logger="pfdem"):
         driver._announce_compilation()

@@ -181,7 +181,8 @@ def _longest_face(shape: np.ndarray, turning: np.ndarray) -> np.ndarray:
 
     A square's side, however many vertices it has, and also the side of a dissolved square,
     whose contour turns a little at every vertex; an edge of an 80-gon (0.079 rad a vertex).
-    The face length sets how stiffly a grain pressed on it rocks (:mod:`pfdem.dem.kernels`).
+    The face length sets how stiffly a grain pressed on it rocks
+    (:mod:`pfdem.dem.kernels.polygons`).
     """
     turns = np.abs(turning)
     v = shape.shape[1]
@@ -236,7 +237,7 @@ class _Work:
             shape=shape,
             edge_normal=normal / polygon.lengths(normal)[..., None],
             corner=_corners(turns),
-            facet=longest2 * grains.mass / (6.0 * grains.inertia),  # (L/ρ)²/6, kernels
+            facet=longest2 * grains.mass / (6.0 * grains.inertia),  # (L/ρ)²/6, kernels.polygons
             sharp=sharp.astype(np.int64),
             tag=np.ascontiguousarray(grains.tag, dtype=np.int64),
         )

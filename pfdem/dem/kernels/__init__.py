@@ -23,12 +23,12 @@ c          damping coefficient, F_d = −c·√(m*·S) ·v (calibrated to the re
 μ          Coulomb friction coefficient
 =========  ==================================================================
 
-One module per role; the names above are re-exported here, so ``kernels.X`` reaches them:
+One module per role; the names the rest of pfdem uses are re-exported here (``kernels.X``):
 
 =================  ===========================================================================
 module             what
 =================  ===========================================================================
-``jit``            numba's options of every kernel
+``jit``            numba's options of every kernel, the cache stamp across the modules
 ``records``        the named tuples of arrays and the status codes
 ``algebra``        the inlined heights and rotations written out everywhere else
 ``law``            the contact law: Hertz, damping, Mindlin, Coulomb (``contact_law``)
@@ -41,6 +41,9 @@ module             what
 =================  ===========================================================================
 """
 
+from pathlib import Path
+
+from pfdem.dem.kernels import algebra, disks, jit, law, neighbours, polygons, records, step, walls
 from pfdem.dem.kernels.disks import disk_polygon
 from pfdem.dem.kernels.law import (
     contact_law,
@@ -84,6 +87,8 @@ __all__ = [
     "WallState",
     "advance",
     "build_pairs",
+    "cache_folders",
+    "cached",
     "contact_law",
     "disk_polygon",
     "hertz_constant",
@@ -94,3 +99,20 @@ __all__ = [
     "overlaps",
     "polygon_pair",
 ]
+
+_MODULES = (algebra, disks, law, neighbours, polygons, records, step, walls)
+
+
+def cache_folders() -> list[Path]:
+    """The folders numba caches the compiled kernels in (:func:`jit.cache_folders`)."""
+    return jit.cache_folders(_MODULES)
+
+
+def cached() -> bool:
+    """Whether numba's cache holds the compiled kernels (an index file of one of them)."""
+    return jit.cached(cache_folders())
+
+
+# before any kernel is loaded from the cache or compiled: a cache filled under other sources
+# of any kernel module goes (pfdem.dem.kernels.jit)
+jit.refresh(cache_folders())
