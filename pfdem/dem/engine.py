@@ -518,7 +518,7 @@ def _limits(grains, walls, material, dem, dt, n_max) -> tuple[int, int]:
 
 
 def _stage(
-    grains, walls, contacts, material, dem, n_max, dt, until_equilibrium, known=None
+    grains, walls, contacts, material, dem, *, n_max, dt, until_equilibrium, known=None
 ) -> Stage:
     if grains.count == 0:
         raise DEMError("no grains")
@@ -577,7 +577,8 @@ def run(
     reports the equilibrium criteria on the last window."""
     if n_steps < 1:
         raise DEMError(f"n_steps must be ≥ 1, got {n_steps}")
-    return _stage(grains, walls, contacts, material, dem, int(n_steps), dt, False)
+    return _stage(grains, walls, contacts, material, dem, n_max=int(n_steps), dt=dt,
+                  until_equilibrium=False)
 
 
 def relax(
@@ -596,4 +597,5 @@ def relax(
     from the input check (default ``contacts``; the build's second loading starts without
     contacts but from the first loading's overlaps)."""
     n_max = None if max_steps is None else int(max_steps)
-    return _stage(grains, walls, contacts, material, dem, n_max, None, True, known)
+    return _stage(grains, walls, contacts, material, dem, n_max=n_max, dt=None,
+                  until_equilibrium=True, known=known)
