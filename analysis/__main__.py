@@ -45,35 +45,58 @@ def _window(spec: dict) -> tuple[float, float]:
 
 FIGURES = {
     "curves": lambda path, s, out: figures.curves(
-        _on_axis(path, s), s["variables"], s.get("axis", "dissolved_fraction"), s.get("by", []),
-        out, s.get("panels", "variable"),
+        _on_axis(path, s),
+        s["variables"],
+        s.get("axis", "dissolved_fraction"),
+        s.get("by", []),
+        out,
+        s.get("panels", "variable"),
     ),
     "runs": lambda path, s, out: figures.runs(
-        _on_axis(path, s), s["variable"], s.get("axis", "dissolved_fraction"), s.get("by", []),
+        _on_axis(path, s),
+        s["variable"],
+        s.get("axis", "dissolved_fraction"),
+        s.get("by", []),
         out,
     ),
     "spread": lambda path, s, out: figures.spread(
-        _on_axis(path, s), s["variable"], s["parameter"], out, _window(s), s.get("tolerance"),
+        _on_axis(path, s),
+        s["variable"],
+        s["parameter"],
+        out,
+        _window(s),
+        s.get("tolerance"),
         s.get("by", []),
     ),
     "deviation": lambda path, s, out: figures.deviation(
         summary.time_step(xr.load_dataset(path), s), out
     ),
     "compare": lambda path, s, out: figures.compare(
-        _on_axis(path, s), s["variables"], s.get("axis", "dissolved_fraction"), s.get("by", []),
-        s["hue"], out, s.get("dashed"),
+        _on_axis(path, s),
+        s["variables"],
+        s.get("axis", "dissolved_fraction"),
+        s.get("by", []),
+        s["hue"],
+        out,
+        s.get("dashed"),
     ),
     "quartiles": lambda path, s, out: figures.quartiles(
         xr.load_dataset(path), s["variables"], s["x"], s["hue"], out
     ),
     "noise": lambda path, s, out: figures.noise(
-        xr.load_dataset(path), s["variables"], s["x"], out, s.get("late", 0.5),
-        s.get("statistic", "iqr"), s.get("log", False), s.get("by", []),
+        xr.load_dataset(path),
+        s["variables"],
+        s["x"],
+        out,
+        s.get("late", 0.5),
+        s.get("statistic", "iqr"),
+        s.get("log", False),
+        s.get("by", []),
     ),
     "trace": lambda path, s, out: figures.trace(
         xr.load_dataset(path), s["variables"], s["x"], s["hue"], out, s.get("run")
     ),
-}  # fmt: skip
+}
 """Figure kinds: each draws from the gathered file (on the common axis for the first three)."""
 
 
@@ -146,16 +169,23 @@ def _about(results: Path, profile: str | None) -> dict:
 
     repo = Path(__file__).resolve().parents[1]
     try:
-        commit = subprocess.run(["git", "-C", str(repo), "describe", "--always", "--dirty"],
-                                capture_output=True, text=True, check=True).stdout.strip()
+        commit = subprocess.run(
+            ["git", "-C", str(repo), "describe", "--always", "--dirty"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         commit = "unknown"
     if profile is None:
         sheets = [pd.read_csv(p, sep="\t") for p in sorted(results.glob("*/runs.tsv"))]
         found = {v for s in sheets if "profile" in s for v in s["profile"].unique()}
         profile = ", ".join(sorted(found)) or "unknown"
-    return {"commit": commit, "profile": profile,
-            "date": dt.datetime.now(dt.UTC).strftime("%Y-%m-%d")}
+    return {
+        "commit": commit,
+        "profile": profile,
+        "date": dt.datetime.now(dt.UTC).strftime("%Y-%m-%d"),
+    }
 
 
 def cmd_reproduction(args) -> int:
@@ -175,8 +205,9 @@ def cmd_reproduction(args) -> int:
     if args.figures:
         figs = reproduction.write_small(figs, Path(args.figures))
     base = Path(args.out).parent if args.out else Path.cwd()
-    text = reproduction.markdown(rows, doc, _about(results, args.profile), gathered, figs, base,
-                                 against)  # fmt: skip
+    text = reproduction.markdown(
+        rows, doc, _about(results, args.profile), gathered, figs, base, against
+    )
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(text)
@@ -264,17 +295,29 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reproduction", help="the paper's claims against the gathered campaigns")
     r.add_argument("results", help="results folder of a campaign set (e.g. results/)")
     r.add_argument("--out", help="Markdown document to write (default: standard output)")
-    r.add_argument("--claims", default=str(reproduction.CLAIMS),
-                   help="the claims file (default: analysis/claims.yaml)")
-    r.add_argument("--profile", help="the profile the document names (default: the profiles "
-                   "of the run sheets under RESULTS)")  # fmt: skip
+    r.add_argument(
+        "--claims",
+        default=str(reproduction.CLAIMS),
+        help="the claims file (default: analysis/claims.yaml)",
+    )
+    r.add_argument(
+        "--profile",
+        help="the profile the document names (default: the profiles "
+        "of the run sheets under RESULTS)",
+    )
     r.add_argument("--html", help="also an HTML page of the claim table (for the report)")
-    r.add_argument("--figures", help="write the figures, at most 900 px wide, to this folder and "
-                   "link those (e.g. docs/figures)")  # fmt: skip
+    r.add_argument(
+        "--figures",
+        help="write the figures, at most 900 px wide, to this folder and "
+        "link those (e.g. docs/figures)",
+    )
     r.add_argument("--json", help="also the rows as JSON (e.g. docs/reproduction.json)")
-    r.add_argument("--against", help="rows stored by --json (the paper profile's, "
-                   "docs/reproduction.json): shown beside these, with how many verdicts "
-                   "agree")  # fmt: skip
+    r.add_argument(
+        "--against",
+        help="rows stored by --json (the paper profile's, "
+        "docs/reproduction.json): shown beside these, with how many verdicts "
+        "agree",
+    )
     r.set_defaults(func=cmd_reproduction)
     return top
 

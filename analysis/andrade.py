@@ -118,8 +118,9 @@ def _late(t, eps, late_fraction: float, needed: int):
 
 def _enough(t, eps, needed: int, rule: str):
     if t.size < needed:
-        raise ValueError(f"this Andrade fit needs at least {needed} samples in its window ({rule}),"
-                         f" got {t.size}")  # fmt: skip
+        raise ValueError(
+            f"this Andrade fit needs at least {needed} samples in its window ({rule}), got {t.size}"
+        )
     return t, eps, rule
 
 
@@ -132,8 +133,10 @@ def _student(confidence: float, dof: int) -> float:
 def _span_warning(t: np.ndarray) -> list[str]:
     decades = np.log10(t.max() / t.min())
     if decades < 1:
-        return [f"the window spans {decades:.3g} decade(s) of t (< 1): the exponent is poorly "
-                "constrained"]  # fmt: skip
+        return [
+            f"the window spans {decades:.3g} decade(s) of t (< 1): the exponent is poorly "
+            "constrained"
+        ]
     return []
 
 
@@ -193,12 +196,22 @@ def loglog(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> Andr
     line = stats.linregress(np.log(t), np.log(eps))
     q = _student(confidence, t.size - 2)
     m_bounds = (line.slope - q * line.stderr, line.slope + q * line.stderr)
-    k_bounds = np.exp([line.intercept - q * line.intercept_stderr,
-                       line.intercept + q * line.intercept_stderr])  # fmt: skip
+    k_bounds = np.exp(
+        [line.intercept - q * line.intercept_stderr, line.intercept + q * line.intercept_stderr]
+    )
     return _result(
-        "loglog", t, eps, np.exp(line.intercept), line.slope, 0.0, k_bounds, m_bounds,
-        confidence, rule, _span_warning(t),
-    )  # fmt: skip
+        "loglog",
+        t,
+        eps,
+        np.exp(line.intercept),
+        line.slope,
+        0.0,
+        k_bounds,
+        m_bounds,
+        confidence,
+        rule,
+        _span_warning(t),
+    )
 
 
 def _sandwich(tau: np.ndarray, residual: np.ndarray, kk: float, m: float) -> np.ndarray:
@@ -237,10 +250,14 @@ def free(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> Andrad
     with warnings.catch_warnings():  # curve_fit's own covariance is not used
         warnings.simplefilter("ignore", optimize.OptimizeWarning)
         (e0, kk, m), _ = optimize.curve_fit(
-            model, tau, eps, p0=(e0_guess, kk_guess, 1 / 3),
-            bounds=([-np.inf, -np.inf, M_MIN], [np.inf, np.inf, 1.0]), x_scale="jac",
+            model,
+            tau,
+            eps,
+            p0=(e0_guess, kk_guess, 1 / 3),
+            bounds=([-np.inf, -np.inf, M_MIN], [np.inf, np.inf, 1.0]),
+            x_scale="jac",
             max_nfev=20000,
-        )  # fmt: skip
+        )
     cov = _sandwich(tau, eps - model(tau, e0, kk, m), kk, m)
     q = _student(confidence, max(t.size - 3, 1))
     k = kk / scale**m
@@ -256,9 +273,20 @@ def free(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> Andrad
         notes.append(f"m = {m:.3g} ends on a bound of 0 < m ≤ 1")
     for symbol, value, half in (("m", m, m_half), ("k", k, k_half)):
         if finite and 2 * half > abs(value):
-            notes.append(f"the {confidence:.0%} interval on {symbol} ({2 * half:.3g}) is wider "
-                         f"than {symbol} = {value:.3g}")  # fmt: skip
+            notes.append(
+                f"the {confidence:.0%} interval on {symbol} ({2 * half:.3g}) is wider "
+                f"than {symbol} = {value:.3g}"
+            )
     return _result(
-        "free", t, eps, k, m, e0, (k - k_half, k + k_half), (m - m_half, m + m_half),
-        confidence, rule, notes,
-    )  # fmt: skip
+        "free",
+        t,
+        eps,
+        k,
+        m,
+        e0,
+        (k - k_half, k + k_half),
+        (m - m_half, m + m_half),
+        confidence,
+        rule,
+        notes,
+    )

@@ -73,15 +73,18 @@ def sheet(name: str, spec: dict, root: Path = ROOT) -> pd.DataFrame:
     where = f"campaign {name!r}: runs.tsv"
     unknown = [c for c in frame.columns if c != "profile" and c not in spec["columns"]]
     if unknown:
-        raise CampaignError(f"{where} has columns {unknown} that are not in campaign.yaml's "
-                            "'columns'")
+        raise CampaignError(
+            f"{where} has columns {unknown} that are not in campaign.yaml's 'columns'"
+        )
     if "profile" not in frame.columns:
         raise CampaignError(f"{where} has no 'profile' column")
     declared = _validator("runs.schema.yaml", root).schema["properties"]
     undeclared = [c for c in frame.columns if c not in declared]
     if undeclared:
-        raise CampaignError(f"{where} has columns {undeclared} whose type "
-                            "campaigns/runs.schema.yaml does not declare")
+        raise CampaignError(
+            f"{where} has columns {undeclared} whose type "
+            "campaigns/runs.schema.yaml does not declare"
+        )
     for i, row in enumerate(frame.to_dict("records"), start=1):
         error = _error("runs.schema.yaml", {k: _cell(v) for k, v in row.items()}, root)
         if error is not None:
@@ -89,8 +92,10 @@ def sheet(name: str, spec: dict, root: Path = ROOT) -> pd.DataFrame:
             raise CampaignError(f"{where} row {i} (line {i + 1}){column}: {error.message}")
     undefined = sorted(set(frame["profile"]) - set(spec["profiles"]))
     if undefined:
-        raise CampaignError(f"{where} has rows of profiles {undefined}, which campaign.yaml's "
-                            "'profiles' does not define")
+        raise CampaignError(
+            f"{where} has rows of profiles {undefined}, which campaign.yaml's "
+            "'profiles' does not define"
+        )
     for profile in spec["profiles"]:
         if not (frame["profile"] == profile).any():
             raise CampaignError(f"{where} has no row for profile {profile!r}")
@@ -151,9 +156,12 @@ def reproduction_inputs(campaign: dict) -> list[str]:
     """What the reproduction table reads of a campaign: its gathered runs, its summary, its
     Andrade fit and the figures that reproduce one of the paper's, where it has them."""
     spec = campaign["definition"]
-    return (["gathered.nc"] + (["summary.json"] if "summary" in spec else [])
-            + (["andrade.json", "pictures/andrade.png"] if "andrade" in spec else [])
-            + [f"figures/{f['name']}.png" for f in spec.get("figures", []) if "paper" in f])
+    return (
+        ["gathered.nc"]
+        + (["summary.json"] if "summary" in spec else [])
+        + (["andrade.json", "pictures/andrade.png"] if "andrade" in spec else [])
+        + [f"figures/{f['name']}.png" for f in spec.get("figures", []) if "paper" in f]
+    )
 
 
 def targets(name: str, campaign: dict, results: str, movie_suffix: str) -> list[str]:

@@ -41,21 +41,30 @@ def _drift(da: xr.DataArray) -> xr.DataArray:
     with np.errstate(divide="ignore", invalid="ignore"):
         drift = (values - start) / start
     name = da.attrs.get("long_name", da.name)
-    return da.copy(data=drift).assign_attrs(long_name=f"relative drift (M − M₀)/M₀ of {name}",
-                                            units="1")  # fmt: skip
+    return da.copy(data=drift).assign_attrs(
+        long_name=f"relative drift (M − M₀)/M₀ of {name}", units="1"
+    )
 
 
 SYMBOLS = {
-    "k0": "$k_0$", "sigma_I": r"$\sigma_I$", "sigma_II": r"$\sigma_{II}$",
-    "vertical_strain": r"$\varepsilon_v$", "compacity": "compacity",
-    "compacity_net": "net compacity", "coordination": "coordination $Z$",
-    "dissolved_fraction": "dissolved fraction $f_d$", "scheduled_fraction":
-    "scheduled fraction $f_s$", "contacts_uu": "uu contacts", "contacts_ud": "ud contacts",
-    "contacts_dd": "dd contacts", "contacts_gw": "grain–wall contacts", "time": "$t$",
+    "k0": "$k_0$",
+    "sigma_I": r"$\sigma_I$",
+    "sigma_II": r"$\sigma_{II}$",
+    "vertical_strain": r"$\varepsilon_v$",
+    "compacity": "compacity",
+    "compacity_net": "net compacity",
+    "coordination": "coordination $Z$",
+    "dissolved_fraction": "dissolved fraction $f_d$",
+    "scheduled_fraction": "scheduled fraction $f_s$",
+    "contacts_uu": "uu contacts",
+    "contacts_ud": "ud contacts",
+    "contacts_dd": "dd contacts",
+    "contacts_gw": "grain–wall contacts",
+    "time": "$t$",
     "energy_mechanical_centre": r"$E_\mathrm{mec}$, centre",
     "energy_chemical_centre": r"$\chi{}c$, centre",
     "energy_total_centre": r"$E_\mathrm{mec}-\chi{}c$, centre",
-}  # fmt: skip
+}
 """Short axis labels of the common series, symbols in mathtext (a plain "ε_v" shows its
 underscore); their long names are in the run files and the captions."""
 
@@ -97,8 +106,14 @@ def _band(ax, x, da: xr.DataArray, label_text: str, colour=None, converged=None,
     mean = stats["mean"].values
     line = ax.plot(x, np.where(full, mean, np.nan), label=label_text, color=colour, ls=ls)[0]
     ax.plot(x, np.where(full, np.nan, mean), color=line.get_color(), ls=":", lw=0.8)
-    ax.fill_between(x, stats["q1"].where(full), stats["q3"].where(full), color=line.get_color(),
-                    alpha=0.25, lw=0)  # fmt: skip
+    ax.fill_between(
+        x,
+        stats["q1"].where(full),
+        stats["q3"].where(full),
+        color=line.get_color(),
+        alpha=0.25,
+        lw=0,
+    )
     _mark_not_converged(ax, x, mean, converged, line.get_color())
 
 
@@ -111,8 +126,15 @@ def _mark_not_converged(ax, x, y, converged, colour):
     if bad.ndim == 2:  # (run, axis): any run of the group
         bad = bad.any(axis=0)
     if bad.any():
-        ax.plot(np.asarray(x)[bad], np.asarray(y)[bad], "x", color=colour, ms=6, mew=1.5,
-                label=f"not converged ({int(bad.sum())})")  # fmt: skip
+        ax.plot(
+            np.asarray(x)[bad],
+            np.asarray(y)[bad],
+            "x",
+            color=colour,
+            ms=6,
+            mew=1.5,
+            label=f"not converged ({int(bad.sum())})",
+        )
 
 
 def _converged(ds: xr.Dataset, members, like: str):
@@ -144,14 +166,20 @@ def curves(
     for ax, item in zip(axes, outer, strict=True):
         if panels == "variable":
             for text, members in groups:
-                _band(ax, x, ds[item].isel(run=members), text,
-                      converged=_converged(ds, members, item))  # fmt: skip
+                _band(
+                    ax, x, ds[item].isel(run=members), text, converged=_converged(ds, members, item)
+                )
             ax.set_ylabel(label(ds[item], item, 35))
         else:
             text, members = item
             for var in variables:
-                _band(ax, x, ds[var].isel(run=members), ds[var].attrs.get("long_name", var),
-                      converged=_converged(ds, members, var))  # fmt: skip
+                _band(
+                    ax,
+                    x,
+                    ds[var].isel(run=members),
+                    ds[var].attrs.get("long_name", var),
+                    converged=_converged(ds, members, var),
+                )
             ax.set_title(text, fontsize="small")
             ax.set_ylabel(
                 label(ds[variables[0]], variables[0])
@@ -164,8 +192,11 @@ def curves(
         if panels == "group":
             ax.legend(fontsize="x-small")
         elif any(t.startswith("not converged") for t in ax.get_legend_handles_labels()[1]):
-            crosses = [(h, t) for h, t in zip(*ax.get_legend_handles_labels(), strict=True)
-                       if t.startswith("not converged")]  # fmt: skip
+            crosses = [
+                (h, t)
+                for h, t in zip(*ax.get_legend_handles_labels(), strict=True)
+                if t.startswith("not converged")
+            ]
             ax.legend(*zip(*crosses, strict=True), fontsize="x-small")
     if panels == "group":
         fig.suptitle("lines: mean over runs; bands: Q1–Q3 over runs", fontsize="small")
@@ -181,9 +212,16 @@ def _figure_legend(fig, ax, columns: int, title: str | None = None):
     handles, labels = ax.get_legend_handles_labels()
     keep = [k for k, t in enumerate(labels) if not t.startswith("not converged")]
     ncol = max(1, min(columns, len(keep)))
-    fig.legend([handles[k] for k in keep], [labels[k] for k in keep], loc="lower center",
-               ncol=ncol, fontsize="small", bbox_to_anchor=(0.5, 0.0), title=title,
-               title_fontsize="small")  # fmt: skip
+    fig.legend(
+        [handles[k] for k in keep],
+        [labels[k] for k in keep],
+        loc="lower center",
+        ncol=ncol,
+        fontsize="small",
+        bbox_to_anchor=(0.5, 0.0),
+        title=title,
+        title_fontsize="small",
+    )
     extra = 0.22 * (-(-len(keep) // ncol) + (title is not None)) + 0.1  # inches it needs
     fig.set_figheight(fig.get_figheight() + extra)
     return (0.0, extra / fig.get_figheight(), 1.0, 1.0)
@@ -209,22 +247,33 @@ def compare(
     x = ds[axis].values
     hues = sorted(set(ds[hue].values.tolist()), key=str)
     colours = {h: f"C{k}" for k, h in enumerate(hues)}
-    control = (np.array([stats.same(v, dashed["value"]) for v in ds[dashed["column"]].values])
-               if dashed else np.zeros(ds.sizes["run"], bool))  # fmt: skip
+    control = (
+        np.array([stats.same(v, dashed["value"]) for v in ds[dashed["column"]].values])
+        if dashed
+        else np.zeros(ds.sizes["run"], bool)
+    )
     for col, (text, members) in enumerate(groups):
         for row, var in enumerate(variables):
             ax = grid[row, col]
             for h in hues:
                 for is_control in (False, True):
-                    chosen = [r for r in members
-                              if ds[hue].values[r] == h and control[r] == is_control]
+                    chosen = [
+                        r for r in members if ds[hue].values[r] == h and control[r] == is_control
+                    ]
                     if not chosen:
                         continue
                     name = f"{hue}={h}{', control' if is_control else ''} ({_runs(len(chosen))})"
                     sub = ds[var].isel(run=chosen)
                     full = sub.notnull().all("run")
-                    _band(ax, x, sub.where(full), name, colours[h],
-                          _converged(ds, chosen, var), "--" if is_control else "-")
+                    _band(
+                        ax,
+                        x,
+                        sub.where(full),
+                        name,
+                        colours[h],
+                        _converged(ds, chosen, var),
+                        "--" if is_control else "-",
+                    )
             if row == 0:
                 ax.set_title(text, fontsize="small")
             if row == len(variables) - 1:
@@ -275,19 +324,33 @@ def spread(
         err = np.abs(np.array([y - np.array(width["low"]), np.array(width["high"]) - y]))
         counts = sorted(set(width["n"]))
         each = f", n = {counts[0]} each" if len(counts) == 1 else ""
-        line = ax.errorbar(x, y, yerr=err, fmt="o-", capsize=3,
-                           label=f"Q3 − Q1 over runs{'' if not by else f', {text}'}{each}")
+        line = ax.errorbar(
+            x,
+            y,
+            yerr=err,
+            fmt="o-",
+            capsize=3,
+            label=f"Q3 − Q1 over runs{'' if not by else f', {text}'}{each}",
+        )
         for xi, yi, n in zip(x, y, width["n"], strict=True) if not each else ():
-            ax.annotate(f"n={n}", (xi, yi), textcoords="offset points",
-                        xytext=(4, 4 + 9 * k), fontsize="x-small",
-                        color=line[0].get_color())  # fmt: skip
+            ax.annotate(
+                f"n={n}",
+                (xi, yi),
+                textcoords="offset points",
+                xytext=(4, 4 + 9 * k),
+                fontsize="x-small",
+                color=line[0].get_color(),
+            )
     if tolerance is not None:
         ax.axhline(tolerance, color="k", ls="--", lw=1, label=f"tolerance {tolerance:g}")
     ax.legend(fontsize="small", title="bars: 95 % bootstrap interval", title_fontsize="x-small")
     ax.set_xlabel(parameter)
     ax.set_ylabel(label(ds[var].rename(None).assign_attrs(long_name=f"Q3 − Q1 of {var}"), var))
-    span = (f"{axis} ≥ {window[0]:g}" if not np.isfinite(window[1])
-            else f"{window[0]:g} ≤ {axis} ≤ {window[1]:g}")  # fmt: skip
+    span = (
+        f"{axis} ≥ {window[0]:g}"
+        if not np.isfinite(window[1])
+        else f"{window[0]:g} ≤ {axis} ≤ {window[1]:g}"
+    )
     ax.set_title(f"spread of {var}, mean over {span}", fontsize="small")
     ax.grid(alpha=0.3)
     return _save(fig, out)
@@ -306,17 +369,31 @@ def deviation(summary: dict, out: str | Path) -> Path:
         err = np.nan_to_num(np.abs(np.array([y - low, high - y])))
         counts = sorted(set(part["pairs"]))
         each = f", n = {counts[0]} pairs each" if len(counts) == 1 else ""
-        ax.errorbar(x, y, yerr=err, fmt="o-", capsize=3,
-                    label=f"largest |Δ{part['variable']}| to step {part['reference']:g} on the "
-                          f"same samples, {part['early']:g} first{each}")  # fmt: skip
+        ax.errorbar(
+            x,
+            y,
+            yerr=err,
+            fmt="o-",
+            capsize=3,
+            label=f"largest |Δ{part['variable']}| to step {part['reference']:g} on the "
+            f"same samples, {part['early']:g} first{each}",
+        )
         for xi, yi, n in zip(x, y, part["pairs"], strict=True) if not each else ():
-            ax.annotate(f"n={n}", (xi, yi), textcoords="offset points", xytext=(4, 4),
-                        fontsize="x-small")  # fmt: skip
+            ax.annotate(
+                f"n={n}", (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize="x-small"
+            )
         sp = part["spread"]
-        ax.plot(sp["values"], sp["spread"], "s--", color="grey", ms=4,
-                label="Q3 − Q1 over independent samples")  # fmt: skip
-        ax.axhline(part["tolerance"], color="k", ls="--", lw=1,
-                   label=f"tolerance {part['tolerance']:g}")  # fmt: skip
+        ax.plot(
+            sp["values"],
+            sp["spread"],
+            "s--",
+            color="grey",
+            ms=4,
+            label="Q3 − Q1 over independent samples",
+        )
+        ax.axhline(
+            part["tolerance"], color="k", ls="--", lw=1, label=f"tolerance {part['tolerance']:g}"
+        )
         ax.set_xscale("log")
         ticks = sp["values"]
         ax.xaxis.set_major_locator(FixedLocator(ticks))
@@ -327,8 +404,9 @@ def deviation(summary: dict, out: str | Path) -> Path:
         ax.set_ylabel(f"|Δ{symbol}|, Q3 − Q1 of {symbol}")
         ax.set_title(text or f"chosen: {part['representative']:g}", fontsize="small")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize="x-small", title="bars: 95 % interval over pairs",
-                  title_fontsize="x-small")  # fmt: skip
+        ax.legend(
+            fontsize="x-small", title="bars: 95 % interval over pairs", title_fontsize="x-small"
+        )
     return _save(fig, out)
 
 
@@ -346,12 +424,20 @@ def quartiles(
         for h in table[hue].values:
             row = table.sel({hue: h})
             line = ax.plot(xs, row[f"{prefix}_median"], "o-", ms=3, label=f"{hue}={h:g}")[0]
-            ax.fill_between(xs, row[f"{prefix}_q1"], row[f"{prefix}_q3"],
-                            color=line.get_color(), alpha=0.25, lw=0)  # fmt: skip
+            ax.fill_between(
+                xs,
+                row[f"{prefix}_q1"],
+                row[f"{prefix}_q3"],
+                color=line.get_color(),
+                alpha=0.25,
+                lw=0,
+            )
         ax.axhline(0.0, color="k", lw=0.8)
         ax.set_xlabel(label(table[x], x))
-        ax.set_ylabel(gathered[f"{prefix}_median"].attrs.get("long_name", prefix)
-                      .replace("median of ", ""), fontsize="small")  # fmt: skip
+        ax.set_ylabel(
+            gathered[f"{prefix}_median"].attrs.get("long_name", prefix).replace("median of ", ""),
+            fontsize="small",
+        )
         ax.set_title(f"{prefix}: median and Q1–Q3", fontsize="small")
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small")
@@ -382,8 +468,9 @@ def noise(
             _band(ax, da[x].values, group, f"{text} ({_runs(len(members))})", colour)
             ax.plot(da[x].values, group.mean("run"), "o", color=colour, ms=3)
         what = "Q3 − Q1" if statistic == "iqr" else "median"
-        ax.set_ylabel(label(gathered[var].rename(None).assign_attrs(long_name=f"{what} of {var}"),
-                            var))
+        ax.set_ylabel(
+            label(gathered[var].rename(None).assign_attrs(long_name=f"{what} of {var}"), var)
+        )
         ax.set_xlabel(label(gathered[x], x))
         ax.set_title(f"{what} over the last {late:.0%} of each {x}", fontsize="small")
         if log:
@@ -422,8 +509,9 @@ def trace(
         ax.ticklabel_format(style="sci", scilimits=(-2, 3), useMathText=True)
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small")
-    fig.suptitle(f"run {run}: {one['path'].item() if 'path' in one.coords else ''}",
-                 fontsize="x-small")  # fmt: skip
+    fig.suptitle(
+        f"run {run}: {one['path'].item() if 'path' in one.coords else ''}", fontsize="x-small"
+    )
     return _save(fig, out)
 
 
@@ -437,11 +525,19 @@ def _limits(run: xr.Dataset) -> tuple[float, float, float, float]:
     """(x0, x1, y0, y1) mm holding every snapshot's walls (or outlines): a movie's frame."""
     if "walls" in run:
         w = 1e3 * run["walls"].values
-        return (float(np.nanmin(w[:, 0])), float(np.nanmax(w[:, 1])),
-                float(np.nanmin(w[:, 2])), float(np.nanmax(w[:, 3])))  # fmt: skip
+        return (
+            float(np.nanmin(w[:, 0])),
+            float(np.nanmax(w[:, 1])),
+            float(np.nanmin(w[:, 2])),
+            float(np.nanmax(w[:, 3])),
+        )
     v = 1e3 * run["vertices"].values
-    return (float(np.nanmin(v[..., 0])), float(np.nanmax(v[..., 0])),
-            float(np.nanmin(v[..., 1])), float(np.nanmax(v[..., 1])))  # fmt: skip
+    return (
+        float(np.nanmin(v[..., 0])),
+        float(np.nanmax(v[..., 0])),
+        float(np.nanmin(v[..., 1])),
+        float(np.nanmax(v[..., 1])),
+    )
 
 
 def _title(run: xr.Dataset, s: int) -> str:
@@ -463,9 +559,15 @@ def _fields(ax, run: xr.Dataset, s: int, top: float | None = None) -> bool:
         return False
     x, y = 1e3 * run["x"].values, 1e3 * run["y"].values
     c = run["solute"].isel(snapshot=s).values
-    image = ax.imshow(c, origin="lower", extent=(x[0], x[-1], y[0], y[-1]), cmap="Blues",
-                      vmin=0.0, vmax=top or max(float(np.nanmax(run["solute"].values)), 1e-12),
-                      zorder=0)  # fmt: skip
+    image = ax.imshow(
+        c,
+        origin="lower",
+        extent=(x[0], x[-1], y[0], y[-1]),
+        cmap="Blues",
+        vmin=0.0,
+        vmax=top or max(float(np.nanmax(run["solute"].values)), 1e-12),
+        zorder=0,
+    )
     for eta in run["eta"].isel(snapshot=s).values:
         if np.isfinite(eta).any():
             ax.contour(x, y, eta, levels=[0.5], colors="#d9822b", linewidths=0.8, zorder=2)
@@ -477,12 +579,18 @@ def _largest_force(run: xr.Dataset, snapshots: Sequence[int]) -> float:
     """The largest contact normal force (N) of the given snapshots: one width scale."""
     if "contact_count" not in run:
         return 0.0
-    return max((float(np.max(snapshot_contacts(run, s)["contact_fn"].values, initial=0.0))
-                for s in snapshots), default=0.0)  # fmt: skip
+    return max(
+        (
+            float(np.max(snapshot_contacts(run, s)["contact_fn"].values, initial=0.0))
+            for s in snapshots
+        ),
+        default=0.0,
+    )
 
 
-def _draw_snapshot(ax, run: xr.Dataset, s: int, forces: bool = True, limits=None,
-                   top: float | None = None) -> list:  # fmt: skip
+def _draw_snapshot(
+    ax, run: xr.Dataset, s: int, forces: bool = True, limits=None, top: float | None = None
+) -> list:
     """Grains (or, with fields, the solute and the η = ½ lines), force chains between
     centroids and to the walls' contact points (width 4 pt at the normal force ``top`` N, the
     snapshot's largest by default), walls; lengths in mm. Returns the legend handles."""
@@ -490,11 +598,14 @@ def _draw_snapshot(ax, run: xr.Dataset, s: int, forces: bool = True, limits=None
     vertices, kind = _outlines(run, s)
     with_fields = _fields(ax, run, s)
     faces = "none" if with_fields else [KIND_COLOURS[k] for k in kind]
-    ax.add_collection(PolyCollection(1e3 * vertices, facecolors=faces, edgecolors="k",
-                                     linewidths=0.3, zorder=1))  # fmt: skip
-    handles = [Patch(facecolor=c, edgecolor="k", lw=0.3, label=t) for c, t in
-               zip(KIND_COLOURS, ("undissolvable", "dissolvable"), strict=True)
-               if not with_fields]  # fmt: skip
+    ax.add_collection(
+        PolyCollection(1e3 * vertices, facecolors=faces, edgecolors="k", linewidths=0.3, zorder=1)
+    )
+    handles = [
+        Patch(facecolor=c, edgecolor="k", lw=0.3, label=t)
+        for c, t in zip(KIND_COLOURS, ("undissolvable", "dissolvable"), strict=True)
+        if not with_fields
+    ]
     if forces and "contact_count" in run:
         contacts = snapshot_contacts(run, s)
         position = 1e3 * run["position"].isel(snapshot=s).values
@@ -505,10 +616,18 @@ def _draw_snapshot(ax, run: xr.Dataset, s: int, forces: bool = True, limits=None
             ends = np.where((j >= 0)[:, None], position[np.maximum(j, 0)], point)
             seg = np.stack([position[i], ends], axis=1)
             top = max(top or float(fn.max()), 1e-300)
-            ax.add_collection(LineCollection(seg, linewidths=4.0 * fn / top, colors="#1f3b73",
-                                             zorder=3))  # fmt: skip
-            handles.append(Line2D([], [], color="#1f3b73", lw=4.0,
-                                  label=f"normal force {top:.3g} N (width ∝ force)"))  # fmt: skip
+            ax.add_collection(
+                LineCollection(seg, linewidths=4.0 * fn / top, colors="#1f3b73", zorder=3)
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    color="#1f3b73",
+                    lw=4.0,
+                    label=f"normal force {top:.3g} N (width ∝ force)",
+                )
+            )
     if "walls" in run:
         x0, x1, y0, y1 = 1e3 * run["walls"].isel(snapshot=s).values
         ax.plot([x0, x1, x1, x0, x0], [y0, y0, y1, y1, y0], "k-", lw=1)
@@ -529,8 +648,9 @@ def _legend(fig, handles: list) -> tuple[float, float, float, float]:
     """The legend of a configuration figure below its panels; the panels' rect."""
     if not handles:
         return (0, 0, 1, 1)
-    fig.legend(handles=handles, fontsize="small", loc="lower center", ncol=len(handles),
-               frameon=False)  # fmt: skip
+    fig.legend(
+        handles=handles, fontsize="small", loc="lower center", ncol=len(handles), frameon=False
+    )
     return (0, 0.07, 1, 1)
 
 

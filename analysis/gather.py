@@ -134,8 +134,10 @@ def groups(ds: xr.Dataset, by: Sequence[str]) -> list[tuple[tuple, np.ndarray]]:
     """(``by`` values, run indices) of each group of runs with equal ``by`` coordinates, in
     sorted order; one group of every run without ``by``."""
     keys = list(zip(*(ds[b].values.tolist() for b in by), strict=True)) or [()] * ds.sizes["run"]
-    return [(key, np.array([k for k, other in enumerate(keys) if other == key]))
-            for key in sorted(set(keys))]  # fmt: skip
+    return [
+        (key, np.array([k for k, other in enumerate(keys) if other == key]))
+        for key in sorted(set(keys))
+    ]
 
 
 def group_label(by: Sequence[str], key: tuple) -> str:

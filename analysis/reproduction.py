@@ -55,8 +55,9 @@ def load_claims(path: Path = CLAIMS) -> dict:
 class Results:
     """The gathered campaigns of a results folder (or given datasets, for tests)."""
 
-    def __init__(self, folder: Path | None = None, data: dict | None = None,
-                 attrs: dict | None = None):  # fmt: skip
+    def __init__(
+        self, folder: Path | None = None, data: dict | None = None, attrs: dict | None = None
+    ):
         self.folder, self._data, self._attrs = folder, dict(data or {}), dict(attrs or {})
 
     def gathered(self, campaign: str) -> xr.Dataset | None:
@@ -86,8 +87,13 @@ def _select(ds: xr.Dataset, select: dict | None) -> xr.Dataset:
         if key not in ds.coords:
             return ds.isel(run=[])
         values = ds[key].values
-        keep &= np.array([float(v) == float(value) if isinstance(value, float) else
-                          same(v, value) for v in values], bool)  # fmt: skip
+        keep &= np.array(
+            [
+                float(v) == float(value) if isinstance(value, float) else same(v, value)
+                for v in values
+            ],
+            bool,
+        )
     return ds.isel(run=np.flatnonzero(keep))
 
 
@@ -119,8 +125,11 @@ def _abscissae(ds: xr.Dataset, at: list) -> list[tuple[str, float]]:
         if x == "minimum":
             grid = _grid(ds, "k0")
             finite = np.isfinite(grid).any(axis=0)
-            curve = np.where(finite, np.nansum(grid, axis=0) / np.maximum(
-                np.isfinite(grid).sum(axis=0), 1), np.inf)  # the mean where any run is
+            curve = np.where(
+                finite,
+                np.nansum(grid, axis=0) / np.maximum(np.isfinite(grid).sum(axis=0), 1),
+                np.inf,
+            )  # the mean where any run is
             x = float(GRID[np.argmin(curve)]) if finite.any() else np.nan
             out.append((f"minimum ({x:g})", x))
         else:
@@ -140,8 +149,10 @@ def _at(ds: xr.Dataset, var: str, x, axis: str = AXIS) -> np.ndarray:
 def _groups(ds: xr.Dataset, by: list) -> list[tuple[str, xr.Dataset]]:
     if not by:
         return [("", ds)]
-    return [(", ".join(f"{b} {k}" for b, k in zip(by, key, strict=True)), ds.isel(run=m))
-            for key, m in groups(ds, by)]  # fmt: skip
+    return [
+        (", ".join(f"{b} {k}" for b, k in zip(by, key, strict=True)), ds.isel(run=m))
+        for key, m in groups(ds, by)
+    ]
 
 
 def _split(ds: xr.Dataset, c: dict) -> tuple[xr.Dataset, xr.Dataset]:
@@ -154,8 +165,11 @@ Found = list[tuple[str, dict, str]]
 
 
 def _ordered(values_or_pair, label: str = "") -> tuple[str, dict, str]:
-    row = (difference_interval(*values_or_pair) if isinstance(values_or_pair, tuple)
-           else mean_interval(values_or_pair))  # fmt: skip
+    row = (
+        difference_interval(*values_or_pair)
+        if isinstance(values_or_pair, tuple)
+        else mean_interval(values_or_pair)
+    )
     return label, row, stats.ordering(row)
 
 
@@ -209,8 +223,10 @@ def control(ds, c, claim, results) -> Found:
     for (prep,), members in groups(ds, ["preparation"]):
         part = ds.isel(run=members)
         d = _drop(part, c["var"], c["at"], axis="scheduled_fraction")
-        key = [tuple(str(part[k].values[r]) for k in ("shape", "fraction", "seed"))
-               for r in range(part.sizes["run"])]  # fmt: skip
+        key = [
+            tuple(str(part[k].values[r]) for k in ("shape", "fraction", "seed"))
+            for r in range(part.sizes["run"])
+        ]
         flag = [same(v, True) for v in part["dissolve"].values]
         base = {key[r]: d[r] for r in range(len(key)) if not flag[r]}
         paired = [d[r] - base[key[r]] for r in range(len(key)) if flag[r] and key[r] in base]
@@ -247,8 +263,7 @@ def run_mean_order(ds, c, claim, results) -> Found:
     for label, part in _groups(ds, c.get("by", [])):
         low, high = _split(part, c)
         with np.errstate(all="ignore"):
-            pair = tuple(np.nanmean(g[c["var"]].values.astype(float), axis=1)
-                         for g in (low, high))  # fmt: skip
+            pair = tuple(np.nanmean(g[c["var"]].values.astype(float), axis=1) for g in (low, high))
         out.append(_ordered(pair, label))
     return out
 
@@ -300,8 +315,10 @@ def paired_alike(ds, c, claim, results) -> Found:
     out = []
     for label, part in _groups(_select(ds, c.get("select")), c.get("by", [])):
         low, high = _split(part, c)
-        keys = [{tuple(str(g[k].values[r]) for k in match): r for r in range(g.sizes["run"])}
-                for g in (low, high)]  # fmt: skip
+        keys = [
+            {tuple(str(g[k].values[r]) for k in match): r for r in range(g.sizes["run"])}
+            for g in (low, high)
+        ]
         both = sorted(set(keys[0]) & set(keys[1]))
         for name, x in _abscissae(part, claim["_at"]):
             a, b = (_drop(g, c["var"], x, c.get("change", False)) for g in (low, high))
@@ -345,13 +362,13 @@ def run_change(ds, c, claim, results) -> Found:
 
 def run_end(ds, c, claim, results) -> Found:
     """sign·(last record of ``var``) per run: positive, the paper's sign."""
-    values = c.get("sign", 1) * _per_run(_select(ds, c.get("select")), c["var"],
-                                         lambda t, y: y[-1])  # fmt: skip
+    values = c.get("sign", 1) * _per_run(_select(ds, c.get("select")), c["var"], lambda t, y: y[-1])
     return [_ordered(values, "the end of the run")]
 
 
 def creep(ds, c, claim, results) -> Found:
     """The mean strain rate over the first half of each run's time minus the second half's."""
+
     def slowing(t, y):
         mid = np.interp(0.5 * (t[0] + t[-1]), t, y)
         return (mid - y[0]) - (y[-1] - mid)
@@ -395,6 +412,7 @@ def mass_loss(ds, c, claim, results) -> Found:
 def late_change(ds, c, claim, results) -> Found:
     """Relative change of ``var`` over the last ``late`` of each run's time, equivalent to 0
     within the margin."""
+
     def change(t, y):
         start = np.interp(t[-1] - c["late"] * (t[-1] - t[0]), t, y)
         return (y[-1] - start) / abs(y[-1]) if y[-1] else np.nan
@@ -405,6 +423,7 @@ def late_change(ds, c, claim, results) -> Found:
 
 def rate_order(ds, c, claim, results) -> Found:
     """The rate of ``var`` over the first ``part`` of each run's time minus the last's."""
+
     def order(t, y):
         span = c["part"] * (t[-1] - t[0])
         early = np.interp(t[0] + span, t, y) - y[0]
@@ -436,8 +455,11 @@ def variant_order(ds, c, claim, results) -> Found:
     variant = _select(ds, {**c["base"], **c["variant"]})
     ends = [_per_run(g, c["var"], lambda t, y: y[-1]) for g in (base, variant)]
     sign = c.get("sign", 1) or 1
-    return [_ordered((sign * ends[0], sign * ends[1]), ", ".join(
-        f"{k} {v}" for k, v in c["variant"].items()))]  # fmt: skip
+    return [
+        _ordered(
+            (sign * ends[0], sign * ends[1]), ", ".join(f"{k} {v}" for k, v in c["variant"].items())
+        )
+    ]
 
 
 def pattern(ds, c, claim, results) -> Found:
@@ -448,11 +470,21 @@ def pattern(ds, c, claim, results) -> Found:
         t, y = _series(ds, r, c["var"])
         cuts = np.interp(np.linspace(t[0], t[-1], 4), t, y)
         signs = np.sign(np.diff(cuts)).astype(int).tolist()
-        row = {"n": 1, "mean": float(cuts[-1] - cuts[0]), "low": np.nan, "high": np.nan,
-               "signs": signs}  # fmt: skip
+        row = {
+            "n": 1,
+            "mean": float(cuts[-1] - cuts[0]),
+            "low": np.nan,
+            "high": np.nan,
+            "signs": signs,
+        }
         verdict = stats.parameter(signs, c["expect"], 0)
-        out.append((f"signs {signs} (paper {c['expect']})", row,
-                    stats.REPRODUCED if verdict == stats.AGREES else stats.DIFFERS))
+        out.append(
+            (
+                f"signs {signs} (paper {c['expect']})",
+                row,
+                stats.REPRODUCED if verdict == stats.AGREES else stats.DIFFERS,
+            )
+        )
     return out
 
 
@@ -463,16 +495,24 @@ def _r2(x, y) -> float:
 
 def linearity(ds, c, claim, results) -> Found:
     """1 − R² of ``y`` against ``x`` per run, minus the margin: positive, not linear."""
-    values = np.array([1 - _r2(ds[c["x"]].values[r], ds[c["y"]].values[r]) - claim["margin"]
-                       for r in range(ds.sizes["run"])])  # fmt: skip
+    values = np.array(
+        [
+            1 - _r2(ds[c["x"]].values[r], ds[c["y"]].values[r]) - claim["margin"]
+            for r in range(ds.sizes["run"])
+        ]
+    )
     return [_ordered(values, "1 − R² − margin")]
 
 
 def linearity_gain(ds, c, claim, results) -> Found:
     """R² of the corrected ``y`` against ``x`` minus that of the plain one, per run."""
-    values = np.array([_r2(ds[c["x"]].values[r], ds[c["y_corrected"]].values[r])
-                       - _r2(ds[c["x"]].values[r], ds[c["y"]].values[r])
-                       for r in range(ds.sizes["run"])])  # fmt: skip
+    values = np.array(
+        [
+            _r2(ds[c["x"]].values[r], ds[c["y_corrected"]].values[r])
+            - _r2(ds[c["x"]].values[r], ds[c["y"]].values[r])
+            for r in range(ds.sizes["run"])
+        ]
+    )
     return [_ordered(values, "R² corrected − plain")]
 
 
@@ -492,8 +532,10 @@ def noise_order(ds, c, claim, results) -> Found:
 
 def noise_variant(ds, c, claim, results) -> Found:
     """Late Q3 − Q1 of ``var`` at ``at`` vertices, plain minus variant."""
-    pair = tuple(_noise(_select(ds, s), c["var"]).sel(n_vertices=c["at"]).values
-                 for s in (c["variant"], c["plain"]))  # fmt: skip
+    pair = tuple(
+        _noise(_select(ds, s), c["var"]).sel(n_vertices=c["at"]).values
+        for s in (c["variant"], c["plain"])
+    )
     return [_ordered(pair, f"{c['at']} vertices")]
 
 
@@ -505,8 +547,7 @@ def overlap_spread(ds, c, claim, results) -> Found:
         n = ds["n_vertices"].values[r]
         iqr = ds[f"{c['var']}_q3"].values[r] - ds[f"{c['var']}_q1"].values[r]
         ok = np.isfinite(n) & np.isfinite(iqr)
-        values.append(iqr[ok][np.argmin(n[ok])] - iqr[ok][np.argmax(n[ok])] if ok.any()
-                      else np.nan)  # fmt: skip
+        values.append(iqr[ok][np.argmin(n[ok])] - iqr[ok][np.argmax(n[ok])] if ok.any() else np.nan)
     return [_ordered(np.array(values), "fewest against most vertices")]
 
 
@@ -520,17 +561,29 @@ def _choice(ds, c, claim, kind: str) -> Found:
     from analysis.gather import common_axis
 
     spec = {**_campaign_spec(c["campaign"])["summary"], "tolerance": c["tolerance"]}
-    data = common_axis(ds, spec.get("axis", AXIS), spec.get("step", 0.01)) \
-        if kind == "representative" else ds  # fmt: skip
+    data = (
+        common_axis(ds, spec.get("axis", AXIS), spec.get("step", 0.01))
+        if kind == "representative"
+        else ds
+    )
     result = summary.KINDS[kind](data, spec)
     out = []
     for label, part in result.get("groups", {"": result}).items():
         found = part.get("representative")
-        row = {"n": int(sum(part.get("n", part.get("pairs", [0])))),
-               "mean": np.nan if found is None else found, "low": np.nan, "high": np.nan}
+        row = {
+            "n": int(sum(part.get("n", part.get("pairs", [0])))),
+            "mean": np.nan if found is None else found,
+            "low": np.nan,
+            "high": np.nan,
+        }
         verdict = stats.parameter(found, c["expect"], claim["margin"])
-        out.append((f"{label}, tolerance {c['tolerance']:g}", row,
-                    stats.REPRODUCED if verdict == stats.AGREES else stats.DIFFERS))
+        out.append(
+            (
+                f"{label}, tolerance {c['tolerance']:g}",
+                row,
+                stats.REPRODUCED if verdict == stats.AGREES else stats.DIFFERS,
+            )
+        )
     return out
 
 
@@ -558,9 +611,11 @@ def _deviations(ds) -> dict:
 
 def deviation_order(ds, c, claim, results) -> Found:
     """The deviation at the ``high`` step minus at the ``low`` step, per rotation."""
-    return [_ordered((d[c["low"]], d[c["high"]]), rotation)
-            for rotation, d in _deviations(ds).items()
-            if c["low"] in d and c["high"] in d]  # fmt: skip
+    return [
+        _ordered((d[c["low"]], d[c["high"]]), rotation)
+        for rotation, d in _deviations(ds).items()
+        if c["low"] in d and c["high"] in d
+    ]
 
 
 def deviation_alike(ds, c, claim, results) -> Found:
@@ -594,9 +649,14 @@ def _count_verdict(count: int, expect: int) -> str:
 
 def runs_per_group(ds, c, claim, results) -> Found:
     """Runs of each group of ``by`` against the paper's count (at least as many agrees)."""
-    return [(label, {"n": part.sizes["run"], "mean": part.sizes["run"], "low": np.nan,
-                     "high": np.nan}, _count_verdict(part.sizes["run"], c["expect"]))
-            for label, part in _groups(_select(ds, c.get("select")), c.get("by", []))]  # fmt: skip
+    return [
+        (
+            label,
+            {"n": part.sizes["run"], "mean": part.sizes["run"], "low": np.nan, "high": np.nan},
+            _count_verdict(part.sizes["run"], c["expect"]),
+        )
+        for label, part in _groups(_select(ds, c.get("select")), c.get("by", []))
+    ]
 
 
 def runs_per_value(ds, c, claim, results) -> Found:
@@ -605,18 +665,56 @@ def runs_per_value(ds, c, claim, results) -> Found:
     for label, part in _groups(ds, ["rotation"] if "rotation" in ds.coords else []):
         for value, expect in c["expect"].items():
             n = _select(part, {c["column"]: value}).sizes["run"]
-            out.append((_join(label, f"{c['column']} {value:g}, paper {expect}"),
-                        {"n": n, "mean": n, "low": np.nan, "high": np.nan},
-                        _count_verdict(n, expect)))  # fmt: skip
+            out.append(
+                (
+                    _join(label, f"{c['column']} {value:g}, paper {expect}"),
+                    {"n": n, "mean": n, "low": np.nan, "high": np.nan},
+                    _count_verdict(n, expect),
+                )
+            )
     return out
 
 
-STATISTICS: dict[str, Callable] = {f.__name__: f for f in (
-    drop, rise, drop_order, value_order, control, change_percent, setup_count, run_mean_order,
-    slope, slope_change, alike, paired_alike, run_change, run_end, creep, andrade, mass, mass_loss,
-    late_change, rate_order, mirror, variant_order, pattern, linearity, linearity_gain,
-    noise_order, noise_variant, overlap_spread, representative, time_step, deviation_order,
-    deviation_alike, rev_alike, runs_per_group, runs_per_value)}  # fmt: skip
+STATISTICS: dict[str, Callable] = {
+    f.__name__: f
+    for f in (
+        drop,
+        rise,
+        drop_order,
+        value_order,
+        control,
+        change_percent,
+        setup_count,
+        run_mean_order,
+        slope,
+        slope_change,
+        alike,
+        paired_alike,
+        run_change,
+        run_end,
+        creep,
+        andrade,
+        mass,
+        mass_loss,
+        late_change,
+        rate_order,
+        mirror,
+        variant_order,
+        pattern,
+        linearity,
+        linearity_gain,
+        noise_order,
+        noise_variant,
+        overlap_spread,
+        representative,
+        time_step,
+        deviation_order,
+        deviation_alike,
+        rev_alike,
+        runs_per_group,
+        runs_per_value,
+    )
+}
 """The statistics a claim's ``compute`` names; each returns (label, summary, verdict)."""
 
 
@@ -640,10 +738,14 @@ def spread_order(ds, c, claim, results, resamples: int = 2000) -> Found:
 
         boot = [width(g[rng.integers(0, len(g), (resamples, len(g)))]) for g in grids]
         low, high = np.quantile(boot[1] - boot[0], [0.025, 0.975])
-        row = {"n_a": len(grids[0]), "n_b": len(grids[1]),
-               "mean": float(width(grids[1]) - width(grids[0])), "low": low, "high": high}
-        out.append((f"{rotation}, {c['high']} against {c['low']} grains", row,
-                    stats.ordering(row)))  # fmt: skip
+        row = {
+            "n_a": len(grids[0]),
+            "n_b": len(grids[1]),
+            "mean": float(width(grids[1]) - width(grids[0])),
+            "low": low,
+            "high": high,
+        }
+        out.append((f"{rotation}, {c['high']} against {c['low']} grains", row, stats.ordering(row)))
     return out
 
 
@@ -685,11 +787,20 @@ def _margin(claim: dict, summary: dict) -> str:
 
 def _row(claim: dict, source: str, at: str, summary: dict, verdict: str, note: str = "") -> Row:
     return Row(
-        claim["id"], claim["where"], str(claim["paper"]), claim["kind"],
-        note or str(claim.get("statistic", "")), source, at,
-        _n(summary) if summary else "0", _text(summary) if summary else "—", claim["rule"],
-        _margin(claim, summary), verdict, str(claim["runs"]),
-    )  # fmt: skip
+        claim["id"],
+        claim["where"],
+        str(claim["paper"]),
+        claim["kind"],
+        note or str(claim.get("statistic", "")),
+        source,
+        at,
+        _n(summary) if summary else "0",
+        _text(summary) if summary else "—",
+        claim["rule"],
+        _margin(claim, summary),
+        verdict,
+        str(claim["runs"]),
+    )
 
 
 def _parameter_row(claim: dict, results: Results) -> Row:
@@ -703,10 +814,19 @@ def _parameter_row(claim: dict, results: Results) -> Row:
     else:
         attrs = results.parameters(campaign)
         value = None if attrs is None else attrs.get(claim["key"].replace(".", "_"))
-    verdict = (stats.NOT_RUN if results.gathered(campaign) is None
-               else stats.parameter(value, claim["expect"], claim["margin"]))  # fmt: skip
-    row = _row(claim, campaign, "", {}, verdict, f"{claim.get('key', claim.get('column'))} "
-               f"of the runs, paper {claim['expect']}")  # fmt: skip
+    verdict = (
+        stats.NOT_RUN
+        if results.gathered(campaign) is None
+        else stats.parameter(value, claim["expect"], claim["margin"])
+    )
+    row = _row(
+        claim,
+        campaign,
+        "",
+        {},
+        verdict,
+        f"{claim.get('key', claim.get('column'))} of the runs, paper {claim['expect']}",
+    )
     return row if value is None else replace(row, n="1", value=str(np.asarray(value).tolist()))
 
 
@@ -728,8 +848,16 @@ def evaluate(doc: dict, results: Results) -> list[Row]:
             rows.append(_parameter_row(claim, results))
             continue
         if c is None or c["name"] not in STATISTICS:
-            rows.append(_row(claim, claim["campaign"], "", {}, stats.NOT_RUN,
-                             f"{claim.get('statistic', '')} (no implementation yet)"))
+            rows.append(
+                _row(
+                    claim,
+                    claim["campaign"],
+                    "",
+                    {},
+                    stats.NOT_RUN,
+                    f"{claim.get('statistic', '')} (no implementation yet)",
+                )
+            )
             continue
         for source, ds in _sources(claim, c, doc, results):
             if ds is None or not ds.sizes.get("run", 0):
@@ -771,12 +899,12 @@ def _first(rows: list[Row], claim: str, verdict: str, sign: float = 0.0) -> list
     """The rows of ``claim`` when every one of them the runs could judge has ``verdict``
     (and a mean of that sign, when given); none otherwise: a finding holds at every
     declared abscissa and source, or it is not stated."""
+
     def mean(row: Row) -> float:
         return float(row.value.split(" ")[0]) if row.value not in ("—", "none") else np.nan
 
     judged = [r for r in rows if r.id == claim and r.verdict != stats.NOT_RUN]
-    holds = all(r.verdict == verdict and (not sign or np.sign(mean(r)) == sign)
-                for r in judged)  # fmt: skip
+    holds = all(r.verdict == verdict and (not sign or np.sign(mean(r)) == sign) for r in judged)
     return judged if judged and holds else []
 
 
@@ -802,9 +930,14 @@ def _rev_slope(results: Results) -> dict | None:
     fit = scipy_stats.linregress(np.log(n), np.log(width))
     half = scipy_stats.t.ppf(0.975, len(n) - 2) * fit.stderr
     tolerance = 0.02  # the k0 effects §3 rests on (the claims file's REV tolerance)
-    return {"slope": fit.slope, "low": fit.slope - half, "high": fit.slope + half,
-            "values": n, "tolerance": tolerance,
-            "needed": float(np.exp((np.log(tolerance) - fit.intercept) / fit.slope))}
+    return {
+        "slope": fit.slope,
+        "low": fit.slope - half,
+        "high": fit.slope + half,
+        "values": n,
+        "tolerance": tolerance,
+        "needed": float(np.exp((np.log(tolerance) - fit.intercept) / fit.slope)),
+    }
 
 
 def _evidence(rows: list[Row], what: str) -> str:
@@ -814,8 +947,10 @@ def _evidence(rows: list[Row], what: str) -> str:
     sources: dict[tuple[str, str, str], list[str]] = {}
     for r in rows:
         sources.setdefault((r.at, r.value, r.n), []).append(r.source)
-    return "; ".join(f"{what} at {at or 'the end'} = {value} (n = {n}, {' = '.join(names)})"
-                     for (at, value, n), names in sources.items())  # fmt: skip
+    return "; ".join(
+        f"{what} at {at or 'the end'} = {value} (n = {n}, {' = '.join(names)})"
+        for (at, value, n), names in sources.items()
+    )
 
 
 def findings(rows: list[Row], results: Results) -> list[str]:
@@ -823,25 +958,34 @@ def findings(rows: list[Row], results: Results) -> list[str]:
     out = []
     rise = _first(rows, "acid.k0_rise_frictional", stats.REPRODUCED)
     if rise:
-        out.append("**k0 rises with dissolution after a frictional build**, where the paper's "
-                   "frictionless build gives a fall: " + _evidence(rise, "k0(x) − k0(0)"))
+        out.append(
+            "**k0 rises with dissolution after a frictional build**, where the paper's "
+            "frictionless build gives a fall: " + _evidence(rise, "k0(x) − k0(0)")
+        )
     less = _first(rows, "acid.strain_shape_alike.15", stats.DIFFERENT, -1.0)
     if less:
-        out.append("**Squares compact less than disks at 15 %**: "
-                   + _evidence(less, "strain of squares − disks"))
-    kept = [r for claim in ("ps2.mass_conserved", "F.move_out_conserves")
-            for r in _first(rows, claim, stats.REPRODUCED)]  # fmt: skip
+        out.append(
+            "**Squares compact less than disks at 15 %**: "
+            + _evidence(less, "strain of squares − disks")
+        )
+    kept = [
+        r
+        for claim in ("ps2.mass_conserved", "F.move_out_conserves")
+        for r in _first(rows, claim, stats.REPRODUCED)
+    ]
     if kept:
         out.append("**Mass is conserved**: " + _evidence(kept, "|M/M₀ − 1|"))
     slope = _rev_slope(results)
     if slope and slope["low"] <= -0.5 <= slope["high"] and -1 < slope["low"] and slope["high"] < 0:
         # 1/√N inside the interval, which keeps out both no fall (0) and 1/N (−1)
-        out.append(f"**The REV has no knee**: the spread of k0 over samples falls as "
-                   f"N^{slope['slope']:.2f} [{slope['low']:.2f}, {slope['high']:.2f}] from "
-                   f"N = {slope['values'][0]:g} to {slope['values'][-1]:g}, the 1/√N of an "
-                   f"average over independent grains; the tolerance, not the material, "
-                   f"chooses the size: a spread of {slope['tolerance']:g} needs about "
-                   f"{slope['needed']:.2g} grains on this fit.")  # fmt: skip
+        out.append(
+            f"**The REV has no knee**: the spread of k0 over samples falls as "
+            f"N^{slope['slope']:.2f} [{slope['low']:.2f}, {slope['high']:.2f}] from "
+            f"N = {slope['values'][0]:g} to {slope['values'][-1]:g}, the 1/√N of an "
+            f"average over independent grains; the tolerance, not the material, "
+            f"chooses the size: a spread of {slope['tolerance']:g} needs about "
+            f"{slope['needed']:.2g} grains on this fit."
+        )
     return out
 
 
@@ -867,8 +1011,15 @@ def figures(results: Path, campaigns: Path = CAMPAIGNS) -> list[Figure]:
             path = results / name / "figures" / f"{entry['name']}.png"
             paper = entry.get("paper") or {}
             if paper and path.is_file():
-                out.append(Figure(f"{name}/{entry['name']}", path, entry.get("caption", "").strip(),
-                                  paper.get("figure", ""), paper.get("caption", "").strip()))
+                out.append(
+                    Figure(
+                        f"{name}/{entry['name']}",
+                        path,
+                        entry.get("caption", "").strip(),
+                        paper.get("figure", ""),
+                        paper.get("caption", "").strip(),
+                    )
+                )
     return out
 
 
@@ -897,10 +1048,11 @@ def dump_rows(rows: list[Row]) -> str:
 def load_rows_text(text: str) -> list[Row]:
     rows = json.loads(text)
     names = {f.name for f in fields(Row)}
-    if not isinstance(rows, list) or not all(isinstance(r, dict) and names <= set(r)
-                                             for r in rows):  # fmt: skip
-        raise ValueError("a stored reproduction table is a JSON list of rows with the fields "
-                         + ", ".join(sorted(names)))
+    if not isinstance(rows, list) or not all(isinstance(r, dict) and names <= set(r) for r in rows):
+        raise ValueError(
+            "a stored reproduction table is a JSON list of rows with the fields "
+            + ", ".join(sorted(names))
+        )
     return [Row(**{k: str(r[k]) for k in names}) for r in rows]
 
 
@@ -915,23 +1067,56 @@ def _key(row: Row) -> tuple[str, str, str]:
 def changed(rows: list[Row], against: list[Row]) -> list[tuple[Row, Row]]:
     """(row, stored row) of every row whose verdict differs from the stored table's."""
     stored = {_key(r): r for r in against}
-    return [(r, stored[_key(r)]) for r in rows
-            if _key(r) in stored and stored[_key(r)].verdict != r.verdict]  # fmt: skip
+    return [
+        (r, stored[_key(r)])
+        for r in rows
+        if _key(r) in stored and stored[_key(r)].verdict != r.verdict
+    ]
 
 
 # ------------------------------------------------------------------------------ document
-HEAD = ("claim", "where", "paper", "statistic", "runs", "source", "at", "n", "pfdem", "rule",
-        "margin", "verdict")  # fmt: skip
+HEAD = (
+    "claim",
+    "where",
+    "paper",
+    "statistic",
+    "runs",
+    "source",
+    "at",
+    "n",
+    "pfdem",
+    "rule",
+    "margin",
+    "verdict",
+)
 
 
 def _cells(row: Row) -> list[str]:
-    return [row.id, row.where, row.paper, row.statistic, row.runs, row.source, row.at, row.n,
-            row.value, row.rule, row.margin, row.verdict]  # fmt: skip
+    return [
+        row.id,
+        row.where,
+        row.paper,
+        row.statistic,
+        row.runs,
+        row.source,
+        row.at,
+        row.n,
+        row.value,
+        row.rule,
+        row.margin,
+        row.verdict,
+    ]
 
 
-def markdown(rows: list[Row], doc: dict, about: dict, results: Results,
-             figs: list[Figure] = (), base: Path | None = None,
-             against: list[Row] | None = None) -> str:
+def markdown(
+    rows: list[Row],
+    doc: dict,
+    about: dict,
+    results: Results,
+    figs: list[Figure] = (),
+    base: Path | None = None,
+    against: list[Row] | None = None,
+) -> str:
     """The whole reproduction document: what it was computed from, pfdem's findings, the
     claim table, the paper's inconsistencies, the model's departures, the figures and a
     closing note with the counts."""
@@ -940,50 +1125,83 @@ def markdown(rows: list[Row], doc: dict, about: dict, results: Results,
     def cell(text: str) -> str:
         return str(text).replace("|", "\\|").replace("\n", " ")
 
-    lines = ["# Reproduction of the paper, claim by claim", "",
-             f"Computed by `python -m analysis reproduction` from the gathered campaigns of the "
-             f"**{about['profile']}** profile, pfdem commit `{about['commit']}`, on "
-             f"{about['date']}. Every verdict below comes from the rule the claims file "
-             f"(`analysis/claims.yaml`) fixed for it; no verdict is written by hand."
-             + ("" if about["profile"] == "paper" else
-                " Only the paper profile runs the paper's sizes and seeds: on these smaller "
-                "runs the verdicts show what the rules give, not a reproduction."),
-             "", "## pfdem's findings", ""]  # fmt: skip
+    lines = [
+        "# Reproduction of the paper, claim by claim",
+        "",
+        f"Computed by `python -m analysis reproduction` from the gathered campaigns of the "
+        f"**{about['profile']}** profile, pfdem commit `{about['commit']}`, on "
+        f"{about['date']}. Every verdict below comes from the rule the claims file "
+        f"(`analysis/claims.yaml`) fixed for it; no verdict is written by hand."
+        + (
+            ""
+            if about["profile"] == "paper"
+            else " Only the paper profile runs the paper's sizes and seeds: on these smaller "
+            "runs the verdicts show what the rules give, not a reproduction."
+        ),
+        "",
+        "## pfdem's findings",
+        "",
+    ]
     found = findings(rows, results)
     lines += [f"- {f}" for f in found] or ["- None of pfdem's findings shows in these runs."]
-    lines += ["", "## The claims", "",
-              "| " + " | ".join(HEAD) + " |", "|" + "---|" * len(HEAD)]  # fmt: skip
+    lines += ["", "## The claims", "", "| " + " | ".join(HEAD) + " |", "|" + "---|" * len(HEAD)]
     lines += ["| " + " | ".join(cell(c) for c in _cells(r)) + " |" for r in rows]
     lines += ["", "## The paper's own inconsistencies", ""]
     lines += [f"- **{i['where']}.** {i['text']}" for i in doc.get("inconsistencies", [])]
-    lines += ["", "## Where pfdem's model departs from the paper's (candidate causes)", "",
-              "| departure | the paper | pfdem | could change | run without it |",
-              "|---|---|---|---|---|"]  # fmt: skip
-    lines += [f"| {cell(d['name'])} | {cell(d['paper'])} | {cell(d['pfdem'])} | "
-              f"{cell(d['could_flip'])} | {cell(d['control'])} |"
-              for d in doc.get("departures", [])]  # fmt: skip
+    lines += [
+        "",
+        "## Where pfdem's model departs from the paper's (candidate causes)",
+        "",
+        "| departure | the paper | pfdem | could change | run without it |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {cell(d['name'])} | {cell(d['paper'])} | {cell(d['pfdem'])} | "
+        f"{cell(d['could_flip'])} | {cell(d['control'])} |"
+        for d in doc.get("departures", [])
+    ]
     if figs:
         lines += ["", "## The figures, beside the paper's captions"]
         for fig in figs:
             link = os.path.relpath(fig.path, base) if base is not None else str(fig.path)
-            lines += ["", f"### {fig.key} — the paper's {fig.paper_figure}", "",
-                      f"![{fig.key}]({link})", "", f"**pfdem:** {fig.caption}", "",
-                      f"**The paper, {fig.paper_figure}:** {fig.paper_caption}"]  # fmt: skip
+            lines += [
+                "",
+                f"### {fig.key} — the paper's {fig.paper_figure}",
+                "",
+                f"![{fig.key}]({link})",
+                "",
+                f"**pfdem:** {fig.caption}",
+                "",
+                f"**The paper, {fig.paper_figure}:** {fig.paper_caption}",
+            ]
     verdicts = counts(rows)
     claims = {r.id for r in rows}
     own = sum(c["kind"] == "choice" for c in doc["claims"])
-    lines += ["", "## Closing note", "",
-              f"The claims file holds {len(doc['claims']) - own} claims of the paper, counted "
-              f"section by section as its header says, and {own} rules for pfdem's own choices; "
-              f"this table has {len(rows)} rows for {len(claims)} of them (a "
-              f"claim has one row per source, abscissa and group it is read at). Rows per "
-              f"verdict: " + ", ".join(f"{k} {v}" for k, v in sorted(verdicts.items())) + "."]
+    lines += [
+        "",
+        "## Closing note",
+        "",
+        f"The claims file holds {len(doc['claims']) - own} claims of the paper, counted "
+        f"section by section as its header says, and {own} rules for pfdem's own choices; "
+        f"this table has {len(rows)} rows for {len(claims)} of them (a "
+        f"claim has one row per source, abscissa and group it is read at). Rows per "
+        f"verdict: " + ", ".join(f"{k} {v}" for k, v in sorted(verdicts.items())) + ".",
+    ]
     if against is not None:
         moved = changed(rows, against)
-        lines += ["", f"Against the stored table, {len(moved)} rows changed verdict"
-                  + (": " + "; ".join(f"{r.id} at {r.at} ({r.source}): {s.verdict} → "
-                                      f"{r.verdict}" for r, s in moved) if moved else "")
-                  + "."]  # fmt: skip
+        lines += [
+            "",
+            f"Against the stored table, {len(moved)} rows changed verdict"
+            + (
+                ": "
+                + "; ".join(
+                    f"{r.id} at {r.at} ({r.source}): {s.verdict} → {r.verdict}" for r, s in moved
+                )
+                if moved
+                else ""
+            )
+            + ".",
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -992,8 +1210,11 @@ def html(rows: list[Row], title: str) -> str:
     from html import escape
 
     head = "".join(f"<th>{h}</th>" for h in HEAD)
-    body = "".join("<tr>" + "".join(f"<td>{escape(c)}</td>" for c in _cells(r)) + "</tr>"
-                   for r in rows)  # fmt: skip
-    return (f"<!doctype html><html><head><meta charset='utf-8'><title>{escape(title)}</title>"
-            f"</head><body><h3>{escape(title)}</h3><table border='1' cellpadding='3'>"
-            f"<tr>{head}</tr>{body}</table></body></html>\n")  # fmt: skip
+    body = "".join(
+        "<tr>" + "".join(f"<td>{escape(c)}</td>" for c in _cells(r)) + "</tr>" for r in rows
+    )
+    return (
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{escape(title)}</title>"
+        f"</head><body><h3>{escape(title)}</h3><table border='1' cellpadding='3'>"
+        f"<tr>{head}</tr>{body}</table></body></html>\n"
+    )

@@ -65,9 +65,11 @@ def spread(
     stats = _complete(band(inner, var, [parameter]), axis)
     width = _nanmean(stats["q3"] - stats["q1"], axis)
     out = xr.DataArray(
-        width.values, dims=(parameter,), coords={parameter: stats[parameter].values},
+        width.values,
+        dims=(parameter,),
+        coords={parameter: stats[parameter].values},
         name=f"spread_{var}",
-    )  # fmt: skip
+    )
     return out.sortby(parameter)
 
 
@@ -102,8 +104,11 @@ def spread_interval(
         rows.append((value, n, float((q3 - q1).mean()), float(low), float(high)))
     rows.sort(key=lambda r: r[0])
     names = ("values", "n", "spread", "low", "high")
-    return {"confidence": confidence, "resamples": resamples,
-            **{k: [r[c] for r in rows] for c, k in enumerate(names)}}  # fmt: skip
+    return {
+        "confidence": confidence,
+        "resamples": resamples,
+        **{k: [r[c] for r in rows] for c, k in enumerate(names)},
+    }
 
 
 def _first_from(order: list, ok: dict) -> object:
@@ -203,8 +208,10 @@ def representative(
     deviation_of = {v: float(dev.sel({parameter: v})) for v in values}
 
     def decide(spreads: list[float]) -> object:
-        ok = {v: bool(s <= tolerance and deviation_of[v] <= tolerance)
-              for v, s in zip(values, spreads, strict=True)}  # fmt: skip
+        ok = {
+            v: bool(s <= tolerance and deviation_of[v] <= tolerance)
+            for v, s in zip(values, spreads, strict=True)
+        }
         return _first_from(order, ok)
 
     return {
@@ -219,11 +226,14 @@ def representative(
         "spread": width["spread"],
         "spread_low": width["low"],
         "spread_high": width["high"],
-        "spread_sqrt": [s * float(np.sqrt(v)) for v, s in zip(values, width["spread"],
-                                                            strict=True)],  # fmt: skip
+        "spread_sqrt": [
+            s * float(np.sqrt(v)) for v, s in zip(values, width["spread"], strict=True)
+        ],
         "bias": [deviation_of[v] for v in values],
-        "within_tolerance": [bool(s <= tolerance and deviation_of[v] <= tolerance)
-                             for v, s in zip(values, width["spread"], strict=True)],
+        "within_tolerance": [
+            bool(s <= tolerance and deviation_of[v] <= tolerance)
+            for v, s in zip(values, width["spread"], strict=True)
+        ],
         "representative": decide(width["spread"]),
         "representative_upper": decide(width["high"]),
         "representative_lower": decide(width["low"]),
@@ -251,10 +261,13 @@ def time_step(
     values = sorted(set(gathered[parameter].values.tolist()))
     reference = values[0]
     dev = deviation(gathered, var, axis, parameter, reference, match, early)
-    rows = {v: mean_interval(dev["deviation"].values[[same(p, v) for p in
-                                                        dev[parameter].values.tolist()]],
-                             confidence)
-            for v in values[1:]}  # fmt: skip
+    rows = {
+        v: mean_interval(
+            dev["deviation"].values[[same(p, v) for p in dev[parameter].values.tolist()]],
+            confidence,
+        )
+        for v in values[1:]
+    }
     order = values[1:]
 
     def decide(key: str) -> object:
@@ -276,9 +289,13 @@ def time_step(
         "deviation": [rows[v]["mean"] for v in order],
         "deviation_low": [rows[v]["low"] for v in order],
         "deviation_high": [rows[v]["high"] for v in order],
-        "spread": dict(zip(("values", "n", "spread", "low", "high"),
-                           (width[k] for k in ("values", "n", "spread", "low", "high")),
-                           strict=True)),  # fmt: skip
+        "spread": dict(
+            zip(
+                ("values", "n", "spread", "low", "high"),
+                (width[k] for k in ("values", "n", "spread", "low", "high")),
+                strict=True,
+            )
+        ),
         "representative": decide("mean"),
         "representative_upper": decide("high"),
     }
@@ -318,7 +335,7 @@ def noise(
         xr_, yr = gathered[x].values[r], gathered[var].values[r].astype(float)
         for k, value in enumerate(xs):
             y = yr[(xr_ == value) & np.isfinite(yr)]
-            y = y[len(y) - max(1, int(round(late * len(y)))):] if len(y) else y
+            y = y[len(y) - max(1, int(round(late * len(y)))) :] if len(y) else y
             if len(y):
                 q1, q2, q3 = np.quantile(y, [0.25, 0.5, 0.75])
                 out[r, k] = q3 - q1 if statistic == "iqr" else q2
@@ -330,6 +347,7 @@ def noise(
 
 def same(value, reference) -> bool:
     """Run-sheet values compared as text (``false`` in a sheet, False or 0 once gathered)."""
+
     def text(v) -> str:
         return {"0": "false", "1": "true"}.get(str(v).lower(), str(v).lower())
 
@@ -371,16 +389,25 @@ def difference_interval(a: np.ndarray, b: np.ndarray, confidence: float = 0.95) 
 
 
 def _at_table(
-    values: np.ndarray, ds: xr.Dataset, names: list[str], axis: str,
-    at_values: Sequence[float], confidence: float,
-) -> list[dict]:  # fmt: skip
+    values: np.ndarray,
+    ds: xr.Dataset,
+    names: list[str],
+    axis: str,
+    at_values: Sequence[float],
+    confidence: float,
+) -> list[dict]:
     """One row per (group of ``names`` in ``ds``, axis value): the group's ``names``, n,
     mean and interval of ``values`` (run, axis value), one row of ``values`` per run."""
     out = []
     for key, members in groups(ds, names):
         for j, x in enumerate(at_values):
-            out.append({**dict(zip(names, key, strict=True)), axis: float(x),
-                        **mean_interval(values[members, j], confidence)})  # fmt: skip
+            out.append(
+                {
+                    **dict(zip(names, key, strict=True)),
+                    axis: float(x),
+                    **mean_interval(values[members, j], confidence),
+                }
+            )
     return out
 
 
@@ -403,24 +430,37 @@ def at(
     seed), summarised per group of the ``by`` columns other than ``column``."""
     grid = on_axis(gathered, axis, np.asarray(values, float))[var].values  # (run, value)
     rows = _at_table(grid, gathered, list(by), axis, values, confidence)
-    result = {"variable": var, "axis": axis, "at": list(map(float, values)),
-              "confidence": confidence, "rows": rows}  # fmt: skip
+    result = {
+        "variable": var,
+        "axis": axis,
+        "at": list(map(float, values)),
+        "confidence": confidence,
+        "rows": rows,
+    }
     if difference:
-        column, reference, match = (difference["column"], difference["reference"],
-                                    list(difference["match"]))  # fmt: skip
+        column, reference, match = (
+            difference["column"],
+            difference["reference"],
+            list(difference["match"]),
+        )
         flag = [same(v, reference) for v in gathered[column].values.tolist()]
         key_of = list(zip(*(gathered[m].values.tolist() for m in match), strict=True))
         base = {key_of[r]: r for r in range(len(flag)) if flag[r]}
-        pairs = [(r, base[key_of[r]]) for r in range(len(flag))
-                 if not flag[r] and key_of[r] in base]  # fmt: skip
+        pairs = [
+            (r, base[key_of[r]]) for r in range(len(flag)) if not flag[r] and key_of[r] in base
+        ]
         if not pairs:
             raise ValueError(f"no run has a reference run with {column} = {reference}")
         names = [b for b in by if b != column]
         diffs = np.array([grid[r] - grid[c] for r, c in pairs])
         runs = gathered.isel(run=[r for r, _ in pairs])
         rows = _at_table(diffs, runs, names, axis, values, confidence)
-        result["difference"] = {"column": column, "reference": reference, "match": match,
-                                "rows": rows}  # fmt: skip
+        result["difference"] = {
+            "column": column,
+            "reference": reference,
+            "match": match,
+            "rows": rows,
+        }
     return result
 
 
@@ -449,8 +489,9 @@ def tost(a: np.ndarray, b: np.ndarray | None, margin: float, alpha: float = 0.05
     inside (−margin, margin). n, mean, that interval (``low``, ``high``), the 95 % interval
     (``low95``, ``high95``), the margin and the outcome: equivalent, else different when the
     95 % interval excludes 0, else inconclusive."""
-    inner = (mean_interval(a, 1 - 2 * alpha) if b is None
-             else difference_interval(a, b, 1 - 2 * alpha))  # fmt: skip
+    inner = (
+        mean_interval(a, 1 - 2 * alpha) if b is None else difference_interval(a, b, 1 - 2 * alpha)
+    )
     outer = mean_interval(a, 0.95) if b is None else difference_interval(a, b, 0.95)
     out = inner | {"low95": outer["low"], "high95": outer["high"], "margin": float(margin)}
     if not np.isfinite(inner["mean"]):

@@ -61,10 +61,14 @@ def _decision(found, upper, lower, parameter: str) -> str:
     """Whether the point estimate's decision survives the ends of the intervals."""
     if found == upper == lower:
         return "the same on either end of the intervals"
+
     def text(v):
         return "none" if v is None else f"{v:g}"
-    return (f"not firm at this confidence: {parameter} = {text(upper)} on the upper ends of "
-            f"the intervals, {text(lower)} on the lower ends")  # fmt: skip
+
+    return (
+        f"not firm at this confidence: {parameter} = {text(upper)} on the upper ends of "
+        f"the intervals, {text(lower)} on the lower ends"
+    )
 
 
 def _concluded(out: dict, text: str, paper) -> dict:
@@ -85,22 +89,32 @@ def representative(ds_on_axis: xr.Dataset, spec: dict) -> dict:
 
     def check(ds: xr.Dataset) -> dict:
         out = stats.representative(
-            ds, spec["variable"], spec["parameter"], spec["better"], spec["tolerance"], window,
+            ds,
+            spec["variable"],
+            spec["parameter"],
+            spec["better"],
+            spec["tolerance"],
+            window,
             spec.get("confidence", 0.95),
-        )  # fmt: skip
+        )
         found = out["representative"]
         word = "largest" if spec["better"] == "larger" else "smallest"
         runs = ", ".join(f"{v:g}: {n}" for v, n in zip(out["values"], out["n"], strict=True))
         if found is None:
-            text = (f"no {spec['parameter']} value reaches Q3 − Q1 and mean-curve deviation ≤ "
-                    f"{spec['tolerance']:g} in {spec['variable']}")  # fmt: skip
+            text = (
+                f"no {spec['parameter']} value reaches Q3 − Q1 and mean-curve deviation ≤ "
+                f"{spec['tolerance']:g} in {spec['variable']}"
+            )
         else:
-            text = (f"{spec['parameter']} = {found:g} is representative: from it to the {word} "
-                    f"value, the spread over seeds of {spec['variable']} and the deviation of "
-                    f"its mean curve from that of {spec['parameter']} = {out['reference']:g} "
-                    f"are ≤ {spec['tolerance']:g}")  # fmt: skip
-        firm = _decision(found, out["representative_upper"], out["representative_lower"],
-                         spec["parameter"])  # fmt: skip
+            text = (
+                f"{spec['parameter']} = {found:g} is representative: from it to the {word} "
+                f"value, the spread over seeds of {spec['variable']} and the deviation of "
+                f"its mean curve from that of {spec['parameter']} = {out['reference']:g} "
+                f"are ≤ {spec['tolerance']:g}"
+            )
+        firm = _decision(
+            found, out["representative_upper"], out["representative_lower"], spec["parameter"]
+        )
         return _concluded(out, f"{text} ({firm}; runs per value {runs})", spec.get("paper"))
 
     return _per_group(ds_on_axis, list(spec.get("by", [])), check)
@@ -115,17 +129,27 @@ def time_step(gathered: xr.Dataset, spec: dict) -> dict:
     def check(ds: xr.Dataset) -> dict:
         on = common_axis(ds, axis, spec.get("step", 0.01))
         out = stats.time_step(
-            ds, on, spec["variable"], axis, spec["parameter"], spec.get("match", ["seed"]),
-            spec["tolerance"], spec.get("early", 0.1), window, spec.get("confidence", 0.95),
-        )  # fmt: skip
+            ds,
+            on,
+            spec["variable"],
+            axis,
+            spec["parameter"],
+            spec.get("match", ["seed"]),
+            spec["tolerance"],
+            spec.get("early", 0.1),
+            window,
+            spec.get("confidence", 0.95),
+        )
         found = out["representative"]
         pairs = ", ".join(f"{v:g}: {n}" for v, n in zip(out["values"], out["pairs"], strict=True))
-        text = (f"{spec['parameter']} = {found:g} is representative: up to it, the runs follow "
-                f"those of {spec['parameter']} = {out['reference']:g} on the same samples "
-                f"within {spec['tolerance']:g} in {spec['variable']} (largest deviation over "
-                f"{axis} ≤ {out['early']:g}, mean over pairs; on the upper end of its "
-                f"{100 * out['confidence']:g} % interval: "
-                f"{out['representative_upper']:g}; pairs per value {pairs})")  # fmt: skip
+        text = (
+            f"{spec['parameter']} = {found:g} is representative: up to it, the runs follow "
+            f"those of {spec['parameter']} = {out['reference']:g} on the same samples "
+            f"within {spec['tolerance']:g} in {spec['variable']} (largest deviation over "
+            f"{axis} ≤ {out['early']:g}, mean over pairs; on the upper end of its "
+            f"{100 * out['confidence']:g} % interval: "
+            f"{out['representative_upper']:g}; pairs per value {pairs})"
+        )
         return _concluded(out, text, spec.get("paper"))
 
     return _per_group(gathered, list(spec.get("by", [])), check)
@@ -147,15 +171,20 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
             xs = row[x].values
             worst = np.maximum(np.abs(row[names[0]].values), np.abs(row[names[2]].values))
             bad = np.nonzero(~(worst <= tol))[0]
-            first = None if len(bad) and bad[-1] == len(xs) - 1 else (
-                xs[bad[-1] + 1] if len(bad) else xs[0])  # fmt: skip
+            first = (
+                None
+                if len(bad) and bad[-1] == len(xs) - 1
+                else (xs[bad[-1] + 1] if len(bad) else xs[0])
+            )
             per_hue[f"{h:g}"] = {
                 x: xs.tolist(),
                 **{n.removeprefix(prefix + "_"): row[n].values.tolist() for n in names},
                 "within_tolerance_from": first,
             }
-            lines.append(f"{prefix}, {hue} = {h:g}: |Q1|, |Q3| ≤ {tol:g} from {x} = "
-                         f"{'never' if first is None else f'{first:g}'}")  # fmt: skip
+            lines.append(
+                f"{prefix}, {hue} = {h:g}: |Q1|, |Q3| ≤ {tol:g} from {x} = "
+                f"{'never' if first is None else f'{first:g}'}"
+            )
         out["quartiles"][prefix] = per_hue
     by = spec.get("by", [])
     for var in spec.get("noise", []):
@@ -176,9 +205,11 @@ def convergence(gathered: xr.Dataset, spec: dict) -> dict:
             }
             ratio = mean_iqr[-1] / mean_iqr[0] if mean_iqr[0] > 0 else np.nan
             xs = iqr[x].values
-            lines.append(f"late Q3 − Q1 of {var}{f' ({text})' if by else ''}: "
-                         f"{mean_iqr[0]:.3g} at {x} = {xs[0]:g}, "
-                         f"{mean_iqr[-1]:.3g} at {xs[-1]:g} (ratio {ratio:.2g})")  # fmt: skip
+            lines.append(
+                f"late Q3 − Q1 of {var}{f' ({text})' if by else ''}: "
+                f"{mean_iqr[0]:.3g} at {x} = {xs[0]:g}, "
+                f"{mean_iqr[-1]:.3g} at {xs[-1]:g} (ratio {ratio:.2g})"
+            )
         out["noise"][var] = per_group if by else per_group["all runs"]
     out["conclusion"] = "; ".join(lines)
     return _plain(out)
@@ -195,22 +226,28 @@ def _interval(row: dict) -> str:
 def table(gathered: xr.Dataset, spec: dict) -> dict:
     """The at-values table of ``spec`` on a gathered dataset (:func:`analysis.stats.at`)."""
     out = stats.at(
-        gathered, spec["variable"], spec["axis"], spec["at"], spec.get("by", []),
-        spec.get("confidence", 0.95), spec.get("difference"),
-    )  # fmt: skip
+        gathered,
+        spec["variable"],
+        spec["axis"],
+        spec["at"],
+        spec.get("by", []),
+        spec.get("confidence", 0.95),
+        spec.get("difference"),
+    )
     part = out.get("difference")
     lines = []
     for rows, what in ((out["rows"], spec["variable"]),) + (
         ((part["rows"], f"{spec['variable']} − its {part['column']} = {part['reference']} run"),)
-        if part else ()
-    ):  # fmt: skip
+        if part
+        else ()
+    ):
         groups: dict = {}
         for row in rows:
-            key = ", ".join(f"{k}={row[k]}" for k in row if k not in
-                            (spec["axis"], "n", "mean", "low", "high"))  # fmt: skip
+            key = ", ".join(
+                f"{k}={row[k]}" for k in row if k not in (spec["axis"], "n", "mean", "low", "high")
+            )
             groups.setdefault(key, []).append(f"{row[spec['axis']]:g}: {_interval(row)}")
-        lines += [f"{what} ({key}) at {spec['axis']} " + "; ".join(v)
-                  for key, v in groups.items()]  # fmt: skip
+        lines += [f"{what} ({key}) at {spec['axis']} " + "; ".join(v) for key, v in groups.items()]
     conf = f"{100 * out['confidence']:g} %"
     out["conclusion"] = f"mean [{conf} interval over runs] — " + " | ".join(lines)
     return _plain(out)
@@ -230,7 +267,8 @@ def _html_table(rows: list[dict], axis: str) -> str:
     keys = [k for k in rows[0] if k not in (axis, "n", "mean", "low", "high")]
     at = sorted({r[axis] for r in rows})
     head = "".join(f"<th>{html.escape(k)}</th>" for k in keys) + "".join(
-        f"<th>{html.escape(axis)} = {a:g}</th>" for a in at)
+        f"<th>{html.escape(axis)} = {a:g}</th>" for a in at
+    )
     lines, seen = [], {}
     for r in rows:
         seen.setdefault(tuple(r[k] for k in keys), {})[r[axis]] = r
@@ -238,7 +276,10 @@ def _html_table(rows: list[dict], axis: str) -> str:
         tds = "".join(f"<td>{html.escape(str(v))}</td>" for v in key)
         tds += "".join(
             f"<td>{html.escape(_interval(cells[a]))} (n = {cells[a]['n']})</td>"
-            if a in cells and cells[a]["n"] else "<td>—</td>" for a in at)  # fmt: skip
+            if a in cells and cells[a]["n"]
+            else "<td>—</td>"
+            for a in at
+        )
         lines.append(f"<tr>{tds}</tr>")
     return f"<table border='1' cellpadding='3'><tr>{head}</tr>{''.join(lines)}</table>"
 
@@ -250,19 +291,31 @@ def _number(value) -> str:
 def _choice_table(part: dict) -> str:
     """The per-value table of a representative or time-step summary (3 significant digits)."""
     if "pairs" in part:  # time_step
-        columns = {"n pairs": part["pairs"], "deviation": part["deviation"],
-                   "low": part["deviation_low"], "high": part["deviation_high"]}  # fmt: skip
+        columns = {
+            "n pairs": part["pairs"],
+            "deviation": part["deviation"],
+            "low": part["deviation_low"],
+            "high": part["deviation_high"],
+        }
     else:
-        columns = {"n": part["n"], "spread": part["spread"], "low": part["spread_low"],
-                   "high": part["spread_high"], "spread·√value": part["spread_sqrt"],
-                   "bias": part["bias"]}  # fmt: skip
+        columns = {
+            "n": part["n"],
+            "spread": part["spread"],
+            "low": part["spread_low"],
+            "high": part["spread_high"],
+            "spread·√value": part["spread_sqrt"],
+            "bias": part["bias"],
+        }
     head = f"<th>{html.escape(part['parameter'])}</th>" + "".join(
-        f"<th>{html.escape(k)}</th>" for k in columns)
+        f"<th>{html.escape(k)}</th>" for k in columns
+    )
     rows = "".join(
-        "<tr>" + f"<td>{_number(v)}</td>" + "".join(f"<td>{_number(c[k])}</td>"
-                                                   for c in columns.values()) + "</tr>"
+        "<tr>"
+        + f"<td>{_number(v)}</td>"
+        + "".join(f"<td>{_number(c[k])}</td>" for c in columns.values())
+        + "</tr>"
         for k, v in enumerate(part["values"])
-    )  # fmt: skip
+    )
     return f"<table border='1' cellpadding='3'><tr>{head}</tr>{rows}</table>"
 
 
@@ -272,18 +325,23 @@ def to_html(summary: dict, title: str) -> str:
     tables = ""
     parts = summary.get("groups", {"": summary})
     if all("values" in p and "parameter" in p for p in parts.values()):
-        tables = "".join(f"<p>{html.escape(label)}</p>{_choice_table(p)}"
-                         for label, p in parts.items())  # fmt: skip
+        tables = "".join(
+            f"<p>{html.escape(label)}</p>{_choice_table(p)}" for label, p in parts.items()
+        )
     if "rows" in summary:  # an at-values table (kind table)
         conf = f"{100 * summary['confidence']:g} %"
-        tables = (f"<p>{html.escape(summary['variable'])}: mean over runs and its {conf} "
-                  f"Student-t interval</p>{_html_table(summary['rows'], summary['axis'])}")
+        tables = (
+            f"<p>{html.escape(summary['variable'])}: mean over runs and its {conf} "
+            f"Student-t interval</p>{_html_table(summary['rows'], summary['axis'])}"
+        )
         if "difference" in summary:
             d = summary["difference"]
-            tables += (f"<p>paired difference to the {html.escape(d['column'])} = "
-                       f"{html.escape(str(d['reference']))} run of the same "
-                       f"{html.escape(', '.join(d['match']))}</p>"
-                       f"{_html_table(d['rows'], summary['axis'])}")  # fmt: skip
+            tables += (
+                f"<p>paired difference to the {html.escape(d['column'])} = "
+                f"{html.escape(str(d['reference']))} run of the same "
+                f"{html.escape(', '.join(d['match']))}</p>"
+                f"{_html_table(d['rows'], summary['axis'])}"
+            )
     return (
         f"<!doctype html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
         f"</head><body><h3>{html.escape(title)}</h3><p>{html.escape(summary['conclusion'])}</p>"

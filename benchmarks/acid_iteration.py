@@ -32,10 +32,13 @@ def main() -> None:
     parser.add_argument("--grains", type=int, default=300)
     args = parser.parse_args()
     config = resolution.resolve(
-        "oedometer_acid", None,
-        [f"case_params.sample.dissolvable_shape={args.shape}",
-         f"case_params.sample.grains={args.grains}"],
-    )  # fmt: skip
+        "oedometer_acid",
+        None,
+        [
+            f"case_params.sample.dissolvable_shape={args.shape}",
+            f"case_params.sample.grains={args.grains}",
+        ],
+    )
     warnings.simplefilter("ignore", RuntimeWarning)
     t0 = time.perf_counter()
     state = oedometer_acid.build(config)

@@ -83,8 +83,10 @@ def _read(folder: Path, reader: int, done, results) -> None:
         recent = files[-4:] if rng.random() < 0.7 else files  # mostly runs being written
         try:
             if reader % 2 == 0:  # pfdem info
-                with contextlib.redirect_stdout(io.StringIO()), \
-                        contextlib.redirect_stderr(io.StringIO()) as err:  # fmt: skip
+                with (
+                    contextlib.redirect_stdout(io.StringIO()),
+                    contextlib.redirect_stderr(io.StringIO()) as err,
+                ):
                     if cli.main(["info", str(rng.choice(recent))]) != 0:
                         raise OSError(err.getvalue().strip())
             else:  # the gather rule
@@ -104,8 +106,12 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=1000, help="run files per writer")
     parser.add_argument("--records", type=int, default=10, help="records per run file")
     parser.add_argument("--snapshot-every", type=int, default=5)
-    parser.add_argument("--patience", type=float, default=netcdf.APPEND_PATIENCE,
-                        help="seconds an append waits for readers (0: not at all)")  # fmt: skip
+    parser.add_argument(
+        "--patience",
+        type=float,
+        default=netcdf.APPEND_PATIENCE,
+        help="seconds an append waits for readers (0: not at all)",
+    )
     args = parser.parse_args()
     built = _built()
     context = mp.get_context("fork")
@@ -113,10 +119,14 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         started = time.perf_counter()
-        writers = [context.Process(target=_write, args=(folder, w, args, built, results))
-                   for w in range(args.writers)]  # fmt: skip
-        readers = [context.Process(target=_read, args=(folder, r, done, results))
-                   for r in range(args.readers)]  # fmt: skip
+        writers = [
+            context.Process(target=_write, args=(folder, w, args, built, results))
+            for w in range(args.writers)
+        ]
+        readers = [
+            context.Process(target=_read, args=(folder, r, done, results))
+            for r in range(args.readers)
+        ]
         for p in writers + readers:
             p.start()
         for p in writers:

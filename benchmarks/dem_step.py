@@ -78,9 +78,12 @@ def main() -> None:
     _emit("dem_compile_time", time.perf_counter() - t0, "s")
     t0 = time.perf_counter()
     packed = sample.generate(
-        material, params, np.random.default_rng(0),
-        SampleParams(grains=n, dissolvable_fraction=0.15), discretise=False,
-    )  # fmt: skip
+        material,
+        params,
+        np.random.default_rng(0),
+        SampleParams(grains=n, dissolvable_fraction=0.15),
+        discretise=False,
+    )
     _emit(f"dem_sample_generation_{n}_disks", time.perf_counter() - t0, "s")
     first = packed.stages[0]
     _emit(f"dem_disks_{n}", _rate(first, material, params, args.steps), "grain-steps/s")

@@ -88,9 +88,7 @@ def plot(path: Path, t: np.ndarray, eps: np.ndarray, fitted: andrade.AndradeFit)
     ok = (t > 0) & (eps > 0)
     ax.loglog(t[ok], eps[ok], ".", ms=3, label="two-grain run")
     late = t[t >= fitted.t_start]
-    ax.loglog(
-        late, fitted.eps0 + fitted.k * late**fitted.m, "-", label=f"fit m = {fitted.m:.3f}"
-    )
+    ax.loglog(late, fitted.eps0 + fitted.k * late**fitted.m, "-", label=f"fit m = {fitted.m:.3f}")
     fixed = andrade.paper(t, eps)
     window = t[t >= fixed.t_start]
     ax.loglog(window, fixed.k * window ** (1 / 3), "--", label="paper, m = 1/3")

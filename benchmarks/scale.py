@@ -75,9 +75,18 @@ def measure(case_name: str, grains: int, iterations: int, sets: list[str]) -> di
     return out
 
 
-UNITS = {"build": "s", "steps": "steps", "crossings": "1", "dem": "s", "pf": "s",
-         "coupling": "s", "rate": "grain-steps/s", "converged": "1", "unbalanced": "1",
-         "memory": "MiB"}  # fmt: skip
+UNITS = {
+    "build": "s",
+    "steps": "steps",
+    "crossings": "1",
+    "dem": "s",
+    "pf": "s",
+    "coupling": "s",
+    "rate": "grain-steps/s",
+    "converged": "1",
+    "unbalanced": "1",
+    "memory": "MiB",
+}
 FITTED = ("dem", "pf", "coupling", "build", "steps", "crossings", "rate")
 
 
@@ -87,8 +96,13 @@ def main() -> None:
     ap.add_argument("--iterations", type=int, default=2)
     ap.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
     ap.add_argument("--threads", type=int, help="numba threads of every run")
-    ap.add_argument("--set", nargs="*", default=[], metavar="SECTION.KEY=VALUE",
-                    help="config assignments of every run")  # fmt: skip
+    ap.add_argument(
+        "--set",
+        nargs="*",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help="config assignments of every run",
+    )
     ap.add_argument("--one", nargs=2, metavar=("CASE", "GRAINS"), help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
@@ -100,16 +114,31 @@ def main() -> None:
     emit("threads", int(env.get("NUMBA_NUM_THREADS", os.cpu_count() or 1)), "1")
     # a tiny run first fills the compiled-code cache, so no size pays for compiling
     sets = ["--set", *args.set] if args.set else []
-    subprocess.run([sys.executable, __file__, "--one", args.cases[0], "12", "--iterations", "1",
-                    *sets], capture_output=True, check=False, env=env)  # fmt: skip
+    subprocess.run(
+        [sys.executable, __file__, "--one", args.cases[0], "12", "--iterations", "1", *sets],
+        capture_output=True,
+        check=False,
+        env=env,
+    )
     for case_name in args.cases:
         sizes, costs = [], {k: [] for k in FITTED}
         for n in args.grains:
             done = subprocess.run(
-                [sys.executable, __file__, "--one", case_name, str(n),
-                 "--iterations", str(args.iterations), *sets],
-                capture_output=True, text=True, check=False, env=env,
-            )  # fmt: skip
+                [
+                    sys.executable,
+                    __file__,
+                    "--one",
+                    case_name,
+                    str(n),
+                    "--iterations",
+                    str(args.iterations),
+                    *sets,
+                ],
+                capture_output=True,
+                text=True,
+                check=False,
+                env=env,
+            )
             if done.returncode != 0:
                 emit(f"{case_name}/{n}/error", float(done.returncode), done.stderr[-300:])
                 continue

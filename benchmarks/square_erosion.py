@@ -97,8 +97,12 @@ def main() -> None:
                 tag = f"square_erosion.{extraction}.tilt{tilt:g}.v{vertices}"
                 units = {"iterations": "1", "seconds": "s"}
                 for key, value in found.items():
-                    print(json.dumps({"name": f"{tag}.{key}", "value": value,
-                                      "unit": units.get(key, "1")}), flush=True)
+                    print(
+                        json.dumps(
+                            {"name": f"{tag}.{key}", "value": value, "unit": units.get(key, "1")}
+                        ),
+                        flush=True,
+                    )
 
 
 if __name__ == "__main__":

@@ -24,27 +24,51 @@ import warnings
 
 import numpy as np
 
-ACID = ["case_params.sample.grains=24", "case_params.size_step=0.03", "run.max_iterations=3",
-        "dem.max_steps=6000"]  # fmt: skip
-STUDY = ["case_params.study=sample", "case_params.sample.grains=12",
-         "case_params.sample_vertices=[10, 40]", "case_params.polygon_steps=300",
-         "case_params.trace_every=150", "dem.friction_grain_grain=0.0"]  # fmt: skip
+ACID = [
+    "case_params.sample.grains=24",
+    "case_params.size_step=0.03",
+    "run.max_iterations=3",
+    "dem.max_steps=6000",
+]
+STUDY = [
+    "case_params.study=sample",
+    "case_params.sample.grains=12",
+    "case_params.sample_vertices=[10, 40]",
+    "case_params.polygon_steps=300",
+    "case_params.trace_every=150",
+    "dem.friction_grain_grain=0.0",
+]
 RUNS = {  # name: (case, profile, assignments)
     "acid_squares": ("oedometer_acid", "quick", ACID),
     "acid_disks": ("oedometer_acid", "quick", [*ACID, "case_params.sample.dissolvable_shape=disk"]),
-    "acid_squares_exact_disks": ("oedometer_acid", "quick", [
-        *ACID, "case_params.sample.undissolvable_shape=disk"]),
+    "acid_squares_exact_disks": (
+        "oedometer_acid",
+        "quick",
+        [*ACID, "case_params.sample.undissolvable_shape=disk"],
+    ),
     "acid_control": ("oedometer_acid", "quick", [*ACID, "case_params.dissolve=false"]),
-    "disk_dissolution": ("disk_dissolution", None, [
-        "case_params.sample.grains=12", "case_params.radius_step=0.05",
-        "case_params.target_dissolved=0.3"]),
+    "disk_dissolution": (
+        "disk_dissolution",
+        None,
+        [
+            "case_params.sample.grains=12",
+            "case_params.radius_step=0.05",
+            "case_params.target_dissolved=0.3",
+        ],
+    ),
     "ps_two_grains": ("pressure_solution_two_grains", "quick", ["run.max_iterations=3"]),
     "ps_multigrain": ("pressure_solution_multigrain", "quick", ["run.max_iterations=3"]),
     "discretisation_sample": ("discretisation", None, STUDY),
-    "discretisation_overlap": ("discretisation", None, [
-        "case_params.overlap_vertices=[10, 20]", "case_params.overlaps=[0.1, 0.2]",
-        "case_params.rotations=20"]),
-}  # fmt: skip
+    "discretisation_overlap": (
+        "discretisation",
+        None,
+        [
+            "case_params.overlap_vertices=[10, 20]",
+            "case_params.overlaps=[0.1, 0.2]",
+            "case_params.rotations=20",
+        ],
+    ),
+}
 
 
 def _feed(digest, value) -> None:
@@ -83,8 +107,7 @@ def run_hash(name: str) -> tuple[str, int]:
         warnings.simplefilter("ignore", RuntimeWarning)  # small samples may hit a step cap
         state = case.build(config)
         while True:
-            record = {k: v for k, v in case.record(state).items()
-                      if not k.startswith("wall_time")}  # fmt: skip
+            record = {k: v for k, v in case.record(state).items() if not k.startswith("wall_time")}
             _feed(digest, record)
             if state.iteration % config.run.snapshot_every == 0:
                 _feed(digest, case.snapshot(state))
@@ -103,8 +126,7 @@ def main() -> None:
         t0 = time.perf_counter()
         value, iterations = run_hash(name)
         print(json.dumps({"name": name, "value": value, "unit": "sha256[:16]"}), flush=True)
-        print(f"{name}: {iterations} iterations, {time.perf_counter() - t0:.1f} s",
-              file=sys.stderr)  # fmt: skip
+        print(f"{name}: {iterations} iterations, {time.perf_counter() - t0:.1f} s", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -23,9 +23,24 @@ if "numba" in sys.modules:  # imported before pfdem: its config has read the env
     sys.modules["numba"].config.THREADING_LAYER_PRIORITY = _LAYERS.split()
 
 __all__ = [  # the names of pfdem.api
-    "Case", "Config", "ConfigError", "SampleParams", "Sample", "Stage", "case", "defaults",
-    "dumps", "load_config", "measure", "open_run", "open_runs", "relax", "resume", "run", "sample",
-]  # fmt: skip
+    "Case",
+    "Config",
+    "ConfigError",
+    "SampleParams",
+    "Sample",
+    "Stage",
+    "case",
+    "defaults",
+    "dumps",
+    "load_config",
+    "measure",
+    "open_run",
+    "open_runs",
+    "relax",
+    "resume",
+    "run",
+    "sample",
+]
 
 
 def __getattr__(name: str):

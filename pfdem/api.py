@@ -91,5 +91,10 @@ def sample(config: Config) -> Sample:
     if not isinstance(params, SampleParams):
         raise ConfigError(f"case {config.case} builds no oedometer sample")
     vertices = getattr(config.case_params, "vertices", 80)
-    return build_sample(config, params, np.random.default_rng([config.run.seed, 0]),
-                        discretise=True, n_vertices=vertices)  # fmt: skip
+    return build_sample(
+        config,
+        params,
+        np.random.default_rng([config.run.seed, 0]),
+        discretise=True,
+        n_vertices=vertices,
+    )

@@ -52,8 +52,11 @@ def cmd_run(args) -> int:
         if ckpt.exists() and ckpt.stat().st_mtime >= started:
             command = shlex.join(["pfdem", "resume", str(output)])
             raise KeyboardInterrupt(f"continue with {command}") from None
-        again = shlex.join(["pfdem", "run", args.config, "-o", args.output]
-                           + ["--force"] * args.force + ["--resume"] * args.resume)  # fmt: skip
+        again = shlex.join(
+            ["pfdem", "run", args.config, "-o", args.output]
+            + ["--force"] * args.force
+            + ["--resume"] * args.resume
+        )
         raise KeyboardInterrupt(f"before the first checkpoint; start again with {again}") from None
     return 0
 
@@ -99,8 +102,9 @@ def _preparation(run, config: cfg.Config) -> list[str]:
     sample = getattr(params, "sample", None)
     if not isinstance(sample, cfg.SampleParams):
         return []
-    first = {n: float(run[n][0]) for n in ("k0", "compacity", "coordination")
-             if n in run and run[n].size}  # fmt: skip
+    first = {
+        n: float(run[n][0]) for n in ("k0", "compacity", "coordination") if n in run and run[n].size
+    }
     built = ", ".join(f"{n} {v:.4g}" for n, v in first.items())
     control = "" if getattr(params, "dissolve", True) else "   no-dissolution control"
     return [f"preparation   {sample.preparation} (initial {built}){control}"]
@@ -205,23 +209,33 @@ def _running_options() -> argparse.ArgumentParser:
     """The options of the commands that iterate a run (run, resume)."""
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument(
-        "-q", "--quiet", action="store_true",
+        "-q",
+        "--quiet",
+        action="store_true",
         help="no progress bar: progress as log lines, as when stderr is not a terminal",
-    )  # fmt: skip
+    )
     common.add_argument("--threads", type=int, help=THREADS_HELP)
     common.add_argument(
-        "--log-level", choices=LOG_LEVELS, default="info",
+        "--log-level",
+        choices=LOG_LEVELS,
+        default="info",
         help="least important messages shown (default info; warning hides the progress lines)",
-    )  # fmt: skip
+    )
     common.add_argument(
-        "--log-every", type=_positive(int), default=driver.LOG_EVERY, metavar="N",
+        "--log-every",
+        type=_positive(int),
+        default=driver.LOG_EVERY,
+        metavar="N",
         help="without a progress bar, log the progress every N iterations or S seconds "
         "(--log-seconds), whichever comes first (default 10)",
-    )  # fmt: skip
+    )
     common.add_argument(
-        "--log-seconds", type=_positive(float), default=driver.LOG_SECONDS, metavar="S",
+        "--log-seconds",
+        type=_positive(float),
+        default=driver.LOG_SECONDS,
+        metavar="S",
         help="see --log-every (default 60)",
-    )  # fmt: skip
+    )
     return common
 
 
@@ -245,14 +259,16 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("-o", "--output", required=True, help="run file to write (netCDF4)")
     run.add_argument("--force", action="store_true", help="overwrite an existing run file")
     run.add_argument(
-        "--mkdir", action="store_true",
+        "--mkdir",
+        action="store_true",
         help="create the run file's folder if it does not exist (else that is an error)",
-    )  # fmt: skip
+    )
     run.add_argument(
-        "--resume", action="store_true",
+        "--resume",
+        action="store_true",
         help="if the run file holds a checkpointed run of this config, continue it (a finished "
         "run is left as it is); a run of another config is refused (the campaigns' mode)",
-    )  # fmt: skip
+    )
     run.set_defaults(func=cmd_run)
 
     resume = sub.add_parser(

@@ -227,18 +227,22 @@ class SampleParams:
         PAPER_FRACTIONS, "1", "number fraction of each undissolvable class", ge=0.0
     )
     dissolvable_fraction: float = param(
-        0.0, "1", "dissolvable surface / total surface, a population of its own (paper: 0.05 "
-        "or 0.15)", ge=0.0, lt=1.0,
-    )  # fmt: skip
+        0.0,
+        "1",
+        "dissolvable surface / total surface, a population of its own (paper: 0.05 or 0.15)",
+        ge=0.0,
+        lt=1.0,
+    )
     dissolvable_shape: Literal["disk", "square"] = param(
         "disk", "-", "shape of the dissolvable grains"
     )
     undissolvable_shape: Literal["polygon", "disk"] = param(
-        "polygon", "-",
+        "polygon",
+        "-",
         "the undissolvable grains after the first loading: inscribed polygons of the case's "
         "vertices (the paper's) or exact disks (closed-form contacts and mass; the polygon kept "
         "for output)",
-    )  # fmt: skip
+    )
     disk_radii: tuple[float, ...] = param(
         DISK_RADII, "m", "radius classes of dissolvable disks", gt=0.0
     )
@@ -254,21 +258,21 @@ class SampleParams:
     loose_factor: float = param(
         1.8, "1", "height of the loose packing = N·loose_factor·(2L̄)²/W", gt=0.0
     )
-    line_force_factor: float = param(
-        0.002, "1", "top line force / (Y·R̄_u) (paper: 4/2000)", gt=0.0
-    )
+    line_force_factor: float = param(0.002, "1", "top line force / (Y·R̄_u) (paper: 4/2000)", gt=0.0)
     loading_steps: int = param(500_000, "1", "step cap of each loading of the sample", ge=1)
     preparation: Preparation = param(
-        "frictionless", "-",
+        "frictionless",
+        "-",
         "loadings of the sample without friction (the paper's) or with the run's friction",
-    )  # fmt: skip
+    )
     file: str = param(
-        "", "-",
+        "",
+        "-",
         "CSV of given grains instead of drawn ones (x, y, radius, kind per disk, or grain, x, y, "
         "kind per outline vertex; pfdem.io.samples): the box is their extent, the size classes "
         "and dissolvable population above are then not used; a relative path is read from the "
         "config file's folder and stored absolute; empty: draw the sample",
-    )  # fmt: skip
+    )
 
     @property
     def dissolvable_sizes(self) -> tuple[float, ...]:
@@ -344,19 +348,23 @@ class RunParams:
     """Reproducibility, stopping and recording."""
 
     seed: int = param(
-        0, "1", "seed of every random draw of the run (stored as a 64-bit integer)", ge=0,
+        0,
+        "1",
+        "seed of every random draw of the run (stored as a 64-bit integer)",
+        ge=0,
         le=2**63 - 1,
-    )  # fmt: skip
+    )
     max_iterations: int = param(100, "1", "cap on the number of iterations", ge=1)
     snapshot_every: int = param(
         1, "1", "record grain outlines and contacts every this many iterations", ge=1
     )
     fields_every: int = param(
-        1, "1",
+        1,
+        "1",
         "store the phase-field pictures (eta, solute) with the snapshots of every this many "
         "iterations (a multiple of snapshot_every: the others store none)",
         ge=1,
-    )  # fmt: skip
+    )
     checkpoint_every: int = param(1, "1", "write a checkpoint every this many iterations", ge=1)
 
 
@@ -628,9 +636,11 @@ class _StrictLoader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=True)
             if key in seen:
                 raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r} (first given at line {seen[key] + 1})",
+                    None,
+                    None,
+                    f"duplicate key {key!r} (first given at line {seen[key] + 1})",
                     key_node.start_mark,
-                )  # fmt: skip
+                )
             seen[key] = key_node.start_mark.line
         return super().construct_mapping(node, deep)
 
@@ -638,17 +648,23 @@ class _StrictLoader(yaml.SafeLoader):
         text = str(node.value).replace("_", "")
         if not _DECIMAL.fullmatch(text) or "_" in str(node.value):
             raise yaml.constructor.ConstructorError(
-                None, None, f"{node.value!r} is an integer in another notation in YAML 1.1; "
-                "write it in plain decimal, or quote it for a string", node.start_mark,
-            )  # fmt: skip
+                None,
+                None,
+                f"{node.value!r} is an integer in another notation in YAML 1.1; "
+                "write it in plain decimal, or quote it for a string",
+                node.start_mark,
+            )
         return super().construct_yaml_int(node)
 
     def construct_yaml_bool(self, node):
         if str(node.value).lower() not in ("true", "false"):
             raise yaml.constructor.ConstructorError(
-                None, None, f"{node.value!r} is a boolean in YAML 1.1; write true or false, or "
-                "quote it for a string", node.start_mark,
-            )  # fmt: skip
+                None,
+                None,
+                f"{node.value!r} is a boolean in YAML 1.1; write true or false, or "
+                "quote it for a string",
+                node.start_mark,
+            )
         return super().construct_yaml_bool(node)
 
 

@@ -103,9 +103,13 @@ class ProgressLog:
         pace = (now - self.started) / max(fraction - self.first_fraction, 1e-12)
         log.info(
             "iteration %d (%.0f %% done): %s; %d not converged so far; %s elapsed, ETA %s",
-            iteration, 100 * fraction, ", ".join(values), not_converged,
-            duration(now - self.started), duration(pace * (1.0 - fraction)),
-        )  # fmt: skip
+            iteration,
+            100 * fraction,
+            ", ".join(values),
+            not_converged,
+            duration(now - self.started),
+            duration(pace * (1.0 - fraction)),
+        )
 
 
 @contextmanager
@@ -132,8 +136,16 @@ LOG_EVERY, LOG_SECONDS = 10, 60.0
 """Default cadence of the progress lines: every 10 iterations or 60 s, whichever comes first."""
 
 
-def execute(case, config: cfg.Config, state, run_path: Path, *, quiet: bool = False,
-            log_every: int = LOG_EVERY, log_seconds: float = LOG_SECONDS):  # fmt: skip
+def execute(
+    case,
+    config: cfg.Config,
+    state,
+    run_path: Path,
+    *,
+    quiet: bool = False,
+    log_every: int = LOG_EVERY,
+    log_seconds: float = LOG_SECONDS,
+):
     """Iterate ``state`` to the end of the run, recording and checkpointing as it goes; the
     progress goes to a bar on a terminal, else (or ``quiet``) to log lines, every
     ``log_every`` iterations or ``log_seconds`` s (:class:`ProgressLog`)."""
@@ -144,17 +156,19 @@ def execute(case, config: cfg.Config, state, run_path: Path, *, quiet: bool = Fa
         netcdf.write_record(run_path, state.iteration, record)
         if state.iteration % config.run.snapshot_every == 0:
             netcdf.write_snapshot(
-                run_path, state.iteration // config.run.snapshot_every,
+                run_path,
+                state.iteration // config.run.snapshot_every,
                 snapshot(case, state, config, record),
-            )  # fmt: skip
+            )
 
     def finished(state) -> bool:
         return state.iteration >= config.run.max_iterations or case.done(state, config)
 
     def fraction(state) -> float:
         """Done of the run: of the case's own end or of the iteration cap, the nearer."""
-        return min(1.0, max(case.progress(state, config),
-                            state.iteration / config.run.max_iterations))  # fmt: skip
+        return min(
+            1.0, max(case.progress(state, config), state.iteration / config.run.max_iterations)
+        )
 
     unconverged = _not_converged(netcdf.open_run(run_path))
     first = state.iteration
@@ -171,8 +185,12 @@ def execute(case, config: cfg.Config, state, run_path: Path, *, quiet: bool = Fa
             if state.iteration % config.run.checkpoint_every == 0 or finished(state) or stop[0]:
                 _checkpoint(ckpt, state, config_yaml, run_path)
             if stop[0] and not finished(state):
-                log.warning("stopped by SIGTERM at iteration %d, checkpointed; continue with "
-                            "'pfdem resume %s'", state.iteration, run_path)  # fmt: skip
+                log.warning(
+                    "stopped by SIGTERM at iteration %d, checkpointed; continue with "
+                    "'pfdem resume %s'",
+                    state.iteration,
+                    run_path,
+                )
                 raise SystemExit(128 + signal.SIGTERM)
             unconverged += int(record.get("converged", 1) == 0)
             if terminal:
@@ -186,9 +204,15 @@ def execute(case, config: cfg.Config, state, run_path: Path, *, quiet: bool = Fa
     why = "" if case.done(state, config) else " at run.max_iterations"
     log.info(
         "%s finished%s: %d iterations%s in %s, %d of %d relaxations not converged, run file %s",
-        config.case, why, state.iteration, resumed, duration(time.perf_counter() - started),
-        unconverged, state.iteration + 1, run_path,
-    )  # fmt: skip
+        config.case,
+        why,
+        state.iteration,
+        resumed,
+        duration(time.perf_counter() - started),
+        unconverged,
+        state.iteration + 1,
+        run_path,
+    )
     if unconverged:
         log.warning(
             "%d of %d records were taken after a relaxation that did not converge "
@@ -307,13 +331,16 @@ def _parameters(config: cfg.Config, static: dict) -> dict[str, tuple[object, str
     given = getattr(getattr(config.case_params, "sample", None), "file", "")
     if given:
         out["case_params_sample_file_sha256"] = (
-            samples.digest(given), "-", "SHA-256 of the sample file the build read"
+            samples.digest(given),
+            "-",
+            "SHA-256 of the sample file the build read",
         )
         unused = config.case_params.sample.grains
         out["case_params_sample_grains"] = (
-            len(next(iter(static.values()))), "1",
+            len(next(iter(static.values()))),
+            "1",
             f"number of grains, of the sample file (the config's {unused} unused)",
-        )  # fmt: skip
+        )
     return out
 
 
@@ -325,8 +352,14 @@ def start(case, config: cfg.Config, state, run_path: Path, timings: dict[str, fl
     config_yaml = cfg.dumps(config, commented=False)
     part = run_path.parent / f".{run_path.name}.part"
     static = case.static(state)
-    netcdf.create(part, case=config.case, config_yaml=config_yaml, seed=config.run.seed,
-                  static=static, parameters=_parameters(config, static))  # fmt: skip
+    netcdf.create(
+        part,
+        case=config.case,
+        config_yaml=config_yaml,
+        seed=config.run.seed,
+        static=static,
+        parameters=_parameters(config, static),
+    )
     record = case.record(state) | timings
     netcdf.write_record(part, 0, record)
     netcdf.write_snapshot(part, 0, snapshot(case, state, config, record))
@@ -350,9 +383,16 @@ def resumable(config: cfg.Config, run_path: Path) -> bool:
     return True
 
 
-def run(config: cfg.Config, run_path: Path, *, force: bool = False, quiet: bool = False,
-        log_every: int = LOG_EVERY, log_seconds: float = LOG_SECONDS,
-        mkdir: bool = True) -> Path:  # fmt: skip
+def run(
+    config: cfg.Config,
+    run_path: Path,
+    *,
+    force: bool = False,
+    quiet: bool = False,
+    log_every: int = LOG_EVERY,
+    log_seconds: float = LOG_SECONDS,
+    mkdir: bool = True,
+) -> Path:
     """Build the case of ``config``, run it to its end into ``run_path`` (records,
     snapshots, checkpoints; ``force`` replaces an existing run; ``mkdir`` creates its folder)
     and return the path. A relative ``case_params.sample.file`` is read from the current
@@ -363,22 +403,32 @@ def run(config: cfg.Config, run_path: Path, *, force: bool = False, quiet: bool 
     _announce_compilation()
     case = cases.get(config.case)
     with _lock(run_path):
-        log.info("building case %s (seed %d): generating and loading the sample", config.case,
-                 config.run.seed)  # fmt: skip
+        log.info(
+            "building case %s (seed %d): generating and loading the sample",
+            config.case,
+            config.run.seed,
+        )
         started, clock = time.perf_counter(), Clock()
         state = case.build(config, clock)
         built = ", ".join(f"{k} {v}" for k, v in _progress_postfix(case.record(state)).items())
-        log.info("built in %s%s", duration(time.perf_counter() - started),
-                 f": {built}" if built else "")  # fmt: skip
+        log.info(
+            "built in %s%s", duration(time.perf_counter() - started), f": {built}" if built else ""
+        )
         checkpoint_path(run_path).unlink(missing_ok=True)  # --force: the old run's
         start(case, config, state, run_path, clock.record())
-        execute(case, config, state, run_path, quiet=quiet, log_every=log_every,
-                log_seconds=log_seconds)
+        execute(
+            case, config, state, run_path, quiet=quiet, log_every=log_every, log_seconds=log_seconds
+        )
     return run_path
 
 
-def resume(run_path: Path, *, quiet: bool = False, log_every: int = LOG_EVERY,
-           log_seconds: float = LOG_SECONDS) -> None:  # fmt: skip
+def resume(
+    run_path: Path,
+    *,
+    quiet: bool = False,
+    log_every: int = LOG_EVERY,
+    log_seconds: float = LOG_SECONDS,
+) -> None:
     """Continue the run of ``run_path`` from its checkpoint to its end (a finished run is
     said to be finished and left as it is)."""
     with netcdf.inspect_run(run_path) as run:
@@ -403,8 +453,9 @@ def resume(run_path: Path, *, quiet: bool = False, log_every: int = LOG_EVERY,
         log.info("resuming %s at iteration %d", run_path, state.iteration)
         netcdf.add_history(run_path, f"resumed at iteration {state.iteration}, pfdem {__version__}")
         _announce_compilation()
-        execute(case, config, state, run_path, quiet=quiet, log_every=log_every,
-                log_seconds=log_seconds)
+        execute(
+            case, config, state, run_path, quiet=quiet, log_every=log_every, log_seconds=log_seconds
+        )
 
 
 COMPILE_RUNS = {
@@ -412,9 +463,12 @@ COMPILE_RUNS = {
     "oedometer_acid": {"case_params.sample.grains": 20},
     "pressure_solution_two_grains": {},
     "pressure_solution_multigrain": {},
-    "discretisation": {"case_params.overlap_vertices": [10], "case_params.sample_vertices": [20],
-                       "case_params.sample.grains": 12},
-}  # fmt: skip
+    "discretisation": {
+        "case_params.overlap_vertices": [10],
+        "case_params.sample_vertices": [20],
+        "case_params.sample.grains": 12,
+    },
+}
 """The smallest run of each built-in case: one iteration of each calls every numba kernel."""
 
 

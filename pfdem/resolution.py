@@ -41,9 +41,7 @@ def _apply(data: dict, overrides: dict) -> None:
         _assign(data, key.split("."), value)
 
 
-def resolve(
-    case_name: str, profile: str | None = None, assignments=(), changes=None
-) -> cfg.Config:
+def resolve(case_name: str, profile: str | None = None, assignments=(), changes=None) -> cfg.Config:
     """A case's config: the shared defaults, the case's own ``DEFAULTS`` (e.g. its phase-field
     parameters), then its named profile, then ``changes`` (``{"section.key": value}``), then
     ``SECTION.KEY=VALUE`` assignments (values read as YAML)."""

@@ -13,8 +13,11 @@ import pytest
 from pfdem.io import netcdf
 
 WALL_CLOCK = ("wall_time_dem", "wall_time_pf", "wall_time_coupling")
-TINY = ["case_params.sample.grains=12", "case_params.radius_step=0.05",
-        "case_params.target_dissolved=0.3"]  # fmt: skip
+TINY = [
+    "case_params.sample.grains=12",
+    "case_params.radius_step=0.05",
+    "case_params.target_dissolved=0.3",
+]
 """A disk_dissolution run of a few seconds."""
 
 

@@ -15,12 +15,28 @@ from analysis.__main__ import FIGURES, main
 SPECS = {
     "curves": {"variables": ["k0", "contacts_uu"], "by": ["grains"], "step": 0.05},
     "runs": {"variable": "k0", "by": ["grains"], "step": 0.05},
-    "compare": {"variables": ["k0", "contacts_uu"], "by": ["grains"], "hue": "preparation",
-                "dashed": {"column": "dissolve", "value": False}, "step": 0.05},
-    "spread": {"variable": "k0", "parameter": "grains", "step": 0.05, "tolerance": 0.05,
-               "by": ["preparation"]},
-    "deviation": {"variable": "k0", "parameter": "grains", "tolerance": 0.05, "early": 0.2,
-                  "match": ["preparation"], "step": 0.05},
+    "compare": {
+        "variables": ["k0", "contacts_uu"],
+        "by": ["grains"],
+        "hue": "preparation",
+        "dashed": {"column": "dissolve", "value": False},
+        "step": 0.05,
+    },
+    "spread": {
+        "variable": "k0",
+        "parameter": "grains",
+        "step": 0.05,
+        "tolerance": 0.05,
+        "by": ["preparation"],
+    },
+    "deviation": {
+        "variable": "k0",
+        "parameter": "grains",
+        "tolerance": 0.05,
+        "early": 0.2,
+        "match": ["preparation"],
+        "step": 0.05,
+    },
     "quartiles": {"variables": ["overlap_error_gg"], "x": "n_vertices", "hue": "overlap_true"},
     "noise": {"variables": ["kinetic_energy"], "x": "n_vertices", "log": True, "by": ["grains"]},
     "trace": {"variables": ["kinetic_energy"], "x": "dem_time", "hue": "n_vertices"},
@@ -37,8 +53,11 @@ def gathered(tmp_path_factory):
     ds = xr.Dataset(
         {
             "dissolved_fraction": (("run", "iteration"), frac, {"long_name": "dissolved"}),
-            "k0": (("run", "iteration"), 0.8 - frac + 0.02 * rng.standard_normal((4, 20)),
-                   {"long_name": "k0", "units": "1"}),
+            "k0": (
+                ("run", "iteration"),
+                0.8 - frac + 0.02 * rng.standard_normal((4, 20)),
+                {"long_name": "k0", "units": "1"},
+            ),
             "contacts_uu": (("run", "iteration"), 100.0 - 10 * frac),
             "n_vertices": (("run", "iteration"), n),
             "overlap_true": (("run", "iteration"), np.full((4, 20), 0.1)),
@@ -48,10 +67,14 @@ def gathered(tmp_path_factory):
             "kinetic_energy": (("run", "iteration"), np.exp(-it / 5.0)[None, :] / n),
             "dem_time": (("run", "iteration"), np.tile(np.tile(np.arange(10.0), 2), (4, 1))),
         },
-        coords={"run": np.arange(4), "iteration": it, "grains": ("run", [50, 50, 100, 100]),
-                "preparation": ("run", ["a", "b", "a", "b"]),
-                "dissolve": ("run", [True, False, True, False])},
-    )  # fmt: skip
+        coords={
+            "run": np.arange(4),
+            "iteration": it,
+            "grains": ("run", [50, 50, 100, 100]),
+            "preparation": ("run", ["a", "b", "a", "b"]),
+            "dissolve": ("run", [True, False, True, False]),
+        },
+    )
     path = tmp_path_factory.mktemp("g") / "gathered.nc"
     ds.to_netcdf(path)
     return path
@@ -61,9 +84,13 @@ def gathered(tmp_path_factory):
 # grains where a kind has a panel or column each; a figure legend below adds 0.22 a row of
 # entries or title and 0.1), written at 120 dpi and truncated to whole pixels
 INCHES = {
-    "curves": (2 * 4.2, 3.4 + 0.22 * 2 + 0.1), "runs": (2 * 3.6, 3.0),
+    "curves": (2 * 4.2, 3.4 + 0.22 * 2 + 0.1),
+    "runs": (2 * 3.6, 3.0),
     "compare": (2 * 4.4, 2 * 3.0 + 0.22 + 0.1),
-    "spread": (5.5, 4), "deviation": (5.0, 3.8), "quartiles": (5, 4), "noise": (5, 4),
+    "spread": (5.5, 4),
+    "deviation": (5.0, 3.8),
+    "quartiles": (5, 4),
+    "noise": (5, 4),
     "trace": (4.2, 3.4),
 }
 
@@ -84,8 +111,12 @@ def test_unknown_kind_is_a_clear_error(gathered, tmp_path, capsys):
 
 def test_summary_writes_json_and_html(gathered, tmp_path):
     """The noise of 1/n·e^(−i/5) over the late half: smaller for n = 40 than for n = 20."""
-    spec = {"kind": "convergence", "x": "n_vertices", "noise": ["kinetic_energy"],
-            "tolerance": 0.05}  # fmt: skip
+    spec = {
+        "kind": "convergence",
+        "x": "n_vertices",
+        "noise": ["kinetic_energy"],
+        "tolerance": 0.05,
+    }
     out_json, out_html = tmp_path / "s.json", tmp_path / "s.html"
     assert main(["summary", json.dumps(spec), str(gathered), str(out_json), str(out_html)]) == 0
     result = json.loads(out_json.read_text())
@@ -103,9 +134,14 @@ def test_summary_writes_json_and_html(gathered, tmp_path):
 def test_table_summary_writes_html_tables(gathered, tmp_path):
     """kind table: one HTML table of k0 at the axis values per group, one of the paired
     differences to the dissolve = false runs (n per cell; — where no run reached)."""
-    spec = {"kind": "table", "variable": "k0", "axis": "dissolved_fraction", "at": [0.0, 0.9],
-            "by": ["grains", "dissolve"],
-            "difference": {"column": "dissolve", "reference": False, "match": ["grains"]}}
+    spec = {
+        "kind": "table",
+        "variable": "k0",
+        "axis": "dissolved_fraction",
+        "at": [0.0, 0.9],
+        "by": ["grains", "dissolve"],
+        "difference": {"column": "dissolve", "reference": False, "match": ["grains"]},
+    }
     out_json, out_html = tmp_path / "t.json", tmp_path / "t.html"
     assert main(["summary", json.dumps(spec), str(gathered), str(out_json), str(out_html)]) == 0
     result = json.loads(out_json.read_text())

@@ -23,17 +23,27 @@ def _acid(k0_fall=(0.1, 0.3), square_strain=1.0, seeds=4) -> xr.Dataset:
         for fraction in (0.05, 0.15):
             for seed in range(seeds):
                 pct = 100 * F
-                ud = (200 - np.where(pct <= 15, 5 * pct, 75 + (pct - 15)) if shape == "disk"
-                      else 200 - 1.5 * pct)  # fmt: skip
+                ud = (
+                    200 - np.where(pct <= 15, 5 * pct, 75 + (pct - 15))
+                    if shape == "disk"
+                    else 200 - 1.5 * pct
+                )
                 fall = k0_fall[0] if fraction == 0.05 else k0_fall[1]
-                runs.append({
-                    "dissolved_fraction": F, "k0": 0.9 - fall * F / 0.6 + 0.003 * seed * F,
-                    "vertical_strain": fraction * F * (square_strain if shape == "square" else 1)
-                    + 1e-4 * seed * F, "compacity": 0.8 - fraction * F,
-                    "contacts_ud": ud + seed, "contacts_uu": 300 - 10 * F + seed,
-                    "dissolvable_left": np.full(F.size, 58.0 if shape == "disk" else 83.0),
-                    "dem_steps": np.full(F.size, 1000.0 if shape == "disk" else 1500.0) + seed,
-                })  # fmt: skip
+                runs.append(
+                    {
+                        "dissolved_fraction": F,
+                        "k0": 0.9 - fall * F / 0.6 + 0.003 * seed * F,
+                        "vertical_strain": fraction
+                        * F
+                        * (square_strain if shape == "square" else 1)
+                        + 1e-4 * seed * F,
+                        "compacity": 0.8 - fraction * F,
+                        "contacts_ud": ud + seed,
+                        "contacts_uu": 300 - 10 * F + seed,
+                        "dissolvable_left": np.full(F.size, 58.0 if shape == "disk" else 83.0),
+                        "dem_steps": np.full(F.size, 1000.0 if shape == "disk" else 1500.0) + seed,
+                    }
+                )
                 for k, v in (("shape", shape), ("fraction", fraction), ("seed", seed)):
                     coords[k].append(v)
     data = {k: (("run", "iteration"), np.array([r[k] for r in runs])) for k in runs[0]}
@@ -46,15 +56,21 @@ def _multigrain(loss=0.0, runs=3) -> xr.Dataset:
     t = np.linspace(0.0, 1000.0, 201)
     data = {}
     for r in range(runs):
-        row = {"time": t, "vertical_strain": 1e-3 * (1 + 0.01 * r) * t ** (1 / 3),
-               "mass_total": 1.0 - loss * t / t[-1], "eta_integral": 1.0 - 0.1 * t / t[-1],
-               "solute_integral": 0.1 * t / t[-1]}  # fmt: skip
+        row = {
+            "time": t,
+            "vertical_strain": 1e-3 * (1 + 0.01 * r) * t ** (1 / 3),
+            "mass_total": 1.0 - loss * t / t[-1],
+            "eta_integral": 1.0 - 0.1 * t / t[-1],
+            "solute_integral": 0.1 * t / t[-1],
+        }
         for name in ("area", "diameter", "circle_ratio", "perimeter", "width_length"):
             row[f"mean_sphericity_{name}"] = 0.95 - 0.01 * (1 + 0.1 * r) * t / t[-1]
         for k, v in row.items():
             data.setdefault(k, []).append(v)
-    return xr.Dataset({k: (("run", "iteration"), np.array(v)) for k, v in data.items()},
-                      coords={"seed": ("run", list(range(runs)))})  # fmt: skip
+    return xr.Dataset(
+        {k: (("run", "iteration"), np.array(v)) for k, v in data.items()},
+        coords={"seed": ("run", list(range(runs)))},
+    )
 
 
 def _rows(claim_id: str, **data) -> list[reproduction.Row]:
@@ -74,10 +90,23 @@ def test_the_claims_file_is_complete_and_every_claim_has_its_rule_and_margin():
     assert len(ids) == len(set(ids))
     assert sum(not c["where"].startswith("pfdem") for c in doc["claims"]) == 123  # the paper's
     for claim in doc["claims"]:
-        assert {"where", "paper", "kind", "campaign", "runs", "rule", "margin",
-                "margin_reason"} <= set(claim), claim["id"]  # fmt: skip
-        assert claim["rule"] in ("number", "ordering", "likeness", "parameter-check",
-                                 "set-up check"), claim["id"]  # fmt: skip
+        assert {
+            "where",
+            "paper",
+            "kind",
+            "campaign",
+            "runs",
+            "rule",
+            "margin",
+            "margin_reason",
+        } <= set(claim), claim["id"]
+        assert claim["rule"] in (
+            "number",
+            "ordering",
+            "likeness",
+            "parameter-check",
+            "set-up check",
+        ), claim["id"]
         name = (claim.get("compute") or {}).get("name")
         assert name is None or name in reproduction.STATISTICS, claim["id"]
     andrade = next(c for c in doc["claims"] if c["id"] == "ps2.andrade")
@@ -103,8 +132,11 @@ def test_likeness_flips_when_squares_compact_less():
     """Equal strains are equivalent within 10 %; squares compacting 30 % less are different."""
     alike = [r for r in _rows("acid.strain_shape_alike.15", acid=_acid()) if r.at == "0.6"]
     assert [r.verdict for r in alike] == [stats.EQUIVALENT]
-    apart = [r for r in _rows("acid.strain_shape_alike.15", acid=_acid(square_strain=0.7))
-             if r.at == "0.6"]  # fmt: skip
+    apart = [
+        r
+        for r in _rows("acid.strain_shape_alike.15", acid=_acid(square_strain=0.7))
+        if r.at == "0.6"
+    ]
     assert [r.verdict for r in apart] == [stats.DIFFERENT]
 
 
@@ -120,17 +152,18 @@ def test_numbers_flip_when_the_slope_moves():
 
 def test_the_mass_row_turns_with_a_one_percent_loss():
     assert _verdicts("F.move_out_conserves", pressure_solution_multigrain=_multigrain()) == [
-        stats.REPRODUCED]
+        stats.REPRODUCED
+    ]
     lost = _multigrain(loss=0.01)
-    assert _verdicts("F.move_out_conserves", pressure_solution_multigrain=lost) == [
-        stats.DIFFERS]
+    assert _verdicts("F.move_out_conserves", pressure_solution_multigrain=lost) == [stats.DIFFERS]
     assert _verdicts("psm.mass_loss", pressure_solution_multigrain=lost) == [stats.REPRODUCED]
 
 
 def test_the_exponent_row_moves_with_the_exponent():
     """Strain ∝ t^(1/3) gives 1/3 over the last decade; t^(2/5) is outside the margin."""
     assert _verdicts("psm.andrade", pressure_solution_multigrain=_multigrain()) == [
-        stats.REPRODUCED]
+        stats.REPRODUCED
+    ]
     faster = _multigrain()
     faster["vertical_strain"] = faster["vertical_strain"] ** (6 / 5)  # t^(2/5)
     assert _verdicts("psm.andrade", pressure_solution_multigrain=faster) == [stats.DIFFERS]
@@ -144,8 +177,9 @@ def test_set_up_and_parameter_checks_follow_the_runs():
     doc = reproduction.load_claims()
     doc = {**doc, "claims": [c for c in doc["claims"] if c["id"] == "table1.friction_gg"]}
     for value, verdict in ((0.5, stats.AGREES), (0.3, stats.DEPARTS)):
-        results = reproduction.Results(data={"acid": _acid()},
-                                       attrs={"acid": {"dem_friction_grain_grain": value}})
+        results = reproduction.Results(
+            data={"acid": _acid()}, attrs={"acid": {"dem_friction_grain_grain": value}}
+        )
         assert [r.verdict for r in reproduction.evaluate(doc, results)] == [verdict]
 
 
@@ -154,11 +188,16 @@ def test_the_module_writes_no_verdict_and_no_cause():
     cause sentence is written there: verdicts come from analysis.stats, causes from claims."""
     words = {v for k, v in vars(stats).items() if k.isupper() and isinstance(v, str)}
     tree = ast.parse(Path(reproduction.__file__).read_text())
-    literals = [n.value for n in ast.walk(tree)
-                if isinstance(n, ast.Constant) and isinstance(n.value, str)]  # fmt: skip
+    literals = [
+        n.value for n in ast.walk(tree) if isinstance(n, ast.Constant) and isinstance(n.value, str)
+    ]
     assert not [s for s in literals if s.strip().lower() in words]
-    for phrase in ("not the dissolution", "a shape effect", "the preparation:",
-                   "attributes its loss"):
+    for phrase in (
+        "not the dissolution",
+        "a shape effect",
+        "the preparation:",
+        "attributes its loss",
+    ):
         assert not [s for s in literals if phrase in s], phrase
 
 
@@ -175,8 +214,9 @@ def test_the_document_names_its_source_and_counts_its_verdicts():
     own = sum(c["kind"] == "choice" for c in doc["claims"])
     assert total == len(rows) and f"holds {len(doc['claims']) - own} claims of the paper" in text
     alike = reproduction.Results(data={"acid": _acid()})
-    assert not any("compact less" in f for f in
-                   reproduction.findings(reproduction.evaluate(doc, alike), alike))
+    assert not any(
+        "compact less" in f for f in reproduction.findings(reproduction.evaluate(doc, alike), alike)
+    )
     stored = reproduction.load_rows_text(reproduction.dump_rows(rows))
     assert stored == rows and reproduction.changed(rows, stored) == []
 
@@ -189,8 +229,13 @@ def _preparation(control_fall: float) -> xr.Dataset:
         for dissolve in (True, False):
             for seed in range(3):
                 fall = 0.2 if dissolve else control_fall
-                runs.append({"scheduled_fraction": F, "dissolved_fraction": F if dissolve
-                             else 0 * F, "k0": 0.9 - fall * F / 0.6 + 0.01 * seed * F})
+                runs.append(
+                    {
+                        "scheduled_fraction": F,
+                        "dissolved_fraction": F if dissolve else 0 * F,
+                        "k0": 0.9 - fall * F / 0.6 + 0.01 * seed * F,
+                    }
+                )
                 for k, v in zip(coords, ("disk", 0.15, prep, dissolve, seed), strict=True):
                     coords[k].append(v)
     data = {k: (("run", "iteration"), np.array([r[k] for r in runs])) for k in runs[0]}
@@ -201,23 +246,31 @@ def test_a_cause_turns_when_its_control_does_what_the_runs_do():
     """Dissolution drops k0 against flat controls: the cause holds; controls that drop as
     much leave nothing to dissolution."""
     assert set(_verdicts("acid.k0_cause_dissolution", preparation=_preparation(0.0))) == {
-        stats.REPRODUCED}
+        stats.REPRODUCED
+    }
     assert set(_verdicts("acid.k0_cause_dissolution", preparation=_preparation(0.2))) == {
-        stats.NOT_SEPARATED}
+        stats.NOT_SEPARATED
+    }
 
 
 def _rev(power: float) -> xr.Dataset:
     """10 samples per N of 50–700 grains whose k0 spreads as N^power around 0.9, the spread
     of every other N 10 % above or below the law."""
     z = np.linspace(-1.0, 1.0, 10)
-    values = [(k, n, s) for k, n in enumerate((50, 100, 200, 300, 400, 500, 700))
-              for s in range(10)]  # fmt: skip
-    k0 = np.array([0.9 + z[s] * n ** power * (1.1 if k % 2 else 0.9) + 0 * F
-                   for k, n, s in values])  # fmt: skip
-    return xr.Dataset({"k0": (("run", "iteration"), k0),
-                       "dissolved_fraction": (("run", "iteration"), np.tile(F, (len(values), 1)))},
-                      coords={"grains": ("run", [n for _, n, _ in values]),
-                              "seed": ("run", [s for _, _, s in values])})  # fmt: skip
+    values = [
+        (k, n, s) for k, n in enumerate((50, 100, 200, 300, 400, 500, 700)) for s in range(10)
+    ]
+    k0 = np.array([0.9 + z[s] * n**power * (1.1 if k % 2 else 0.9) + 0 * F for k, n, s in values])
+    return xr.Dataset(
+        {
+            "k0": (("run", "iteration"), k0),
+            "dissolved_fraction": (("run", "iteration"), np.tile(F, (len(values), 1))),
+        },
+        coords={
+            "grains": ("run", [n for _, n, _ in values]),
+            "seed": ("run", [s for _, _, s in values]),
+        },
+    )
 
 
 def test_the_rev_finding_needs_a_spread_falling_as_one_over_root_n():

@@ -81,9 +81,15 @@ def test_representative_step_needs_the_mean_curve_of_the_finest_step():
     assert out["representative"] == 0.01
     np.testing.assert_allclose(out["bias"], [0.0, 0.02, 0.1], rtol=1e-12)
     text = summary.representative(
-        ds, {"variable": "k0", "parameter": "radius_step", "better": "smaller",
-             "tolerance": 0.05, "paper": 0.005}
-    )  # fmt: skip
+        ds,
+        {
+            "variable": "k0",
+            "parameter": "radius_step",
+            "better": "smaller",
+            "tolerance": 0.05,
+            "paper": 0.005,
+        },
+    )
     assert text["agrees_with_paper"] is False
     assert "radius_step = 0.01 is representative" in text["conclusion"]
 
@@ -106,10 +112,12 @@ def _loading_runs() -> xr.Dataset:
             y += [100.0] * 4 + list(level + amp * np.arange(4))
         rows.append(y)
     return xr.Dataset(
-        {"k0": (("run", "iteration"), np.array(rows)),
-         "n_vertices": (("run", "iteration"), np.array([n, n]))},
+        {
+            "k0": (("run", "iteration"), np.array(rows)),
+            "n_vertices": (("run", "iteration"), np.array([n, n])),
+        },
         coords={"seed": ("run", [0, 1])},
-    )  # fmt: skip
+    )
 
 
 def test_noise_is_the_iqr_of_the_late_part_of_each_loading():
@@ -133,12 +141,14 @@ def test_series_table_and_convergence_threshold():
     n = np.array([10.0, 20.0, 30.0, 40.0])
     q1 = np.array([-0.3, -0.04, -0.06, -0.02])
     g = xr.Dataset(
-        {"n_vertices": (("run", "iteration"), np.array([n, n])),
-         "overlap_true": (("run", "iteration"), np.full((2, 4), 0.1)),
-         "e_q1": (("run", "iteration"), np.array([q1, q1])),
-         "e_median": (("run", "iteration"), np.array([q1, q1]) / 2),
-         "e_q3": (("run", "iteration"), np.zeros((2, 4)))},
-    )  # fmt: skip
+        {
+            "n_vertices": (("run", "iteration"), np.array([n, n])),
+            "overlap_true": (("run", "iteration"), np.full((2, 4), 0.1)),
+            "e_q1": (("run", "iteration"), np.array([q1, q1])),
+            "e_median": (("run", "iteration"), np.array([q1, q1]) / 2),
+            "e_q3": (("run", "iteration"), np.zeros((2, 4))),
+        },
+    )
     table = stats.series_table(g, ["e_q1"], "n_vertices", "overlap_true")
     np.testing.assert_allclose(table["e_q1"].sel(overlap_true=0.1), q1)
     out = summary.convergence(
@@ -159,12 +169,20 @@ def test_at_values_mean_student_interval_and_paired_differences():
     level = np.array([0.9, 1.0, 1.1, 0.9, 1.0, 1.1])
     slope = np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0])  # runs 0–2 dissolve, 3–5 are controls
     ds = xr.Dataset(
-        {"f": (("run", "iteration"), np.tile(f, (6, 1))),
-         "k0": (("run", "iteration"), level[:, None] - slope[:, None] * f[None, :])},
+        {
+            "f": (("run", "iteration"), np.tile(f, (6, 1))),
+            "k0": (("run", "iteration"), level[:, None] - slope[:, None] * f[None, :]),
+        },
         coords={"dissolve": ("run", [True] * 3 + [False] * 3), "seed": ("run", [0, 1, 2] * 2)},
-    )  # fmt: skip
-    out = stats.at(ds, "k0", "f", [0.1, 0.3, 0.5], ["dissolve"],
-                   difference={"column": "dissolve", "reference": False, "match": ["seed"]})
+    )
+    out = stats.at(
+        ds,
+        "k0",
+        "f",
+        [0.1, 0.3, 0.5],
+        ["dissolve"],
+        difference={"column": "dissolve", "reference": False, "match": ["seed"]},
+    )
     rows = {(r["dissolve"], r["f"]): r for r in out["rows"]}
     half = 4.302652729911275 * 0.1 / np.sqrt(3)  # t(0.975, 2)·s/√3 with s = 0.1
     r = rows[(True, 0.3)]
@@ -188,15 +206,18 @@ def test_bootstrap_interval_of_the_spread_covers_the_normal_iqr_and_shrinks_with
         block = 0.8 + sigma * rng.standard_normal(n)[:, None] + 0.0 * AXIS[None, :]
         out = stats.spread_interval(_on_axis({n: block}), "k0", "grains", resamples=500)
         assert out["n"] == [n]
-        np.testing.assert_allclose(out["spread"], stats.spread(_on_axis({n: block}), "k0",
-                                                                "grains").values, rtol=1e-12)
+        np.testing.assert_allclose(
+            out["spread"], stats.spread(_on_axis({n: block}), "k0", "grains").values, rtol=1e-12
+        )
         return out
 
     runs = [interval(40) for _ in range(100)]
     covered = np.mean([r["low"][0] < truth < r["high"][0] for r in runs])
     assert 0.85 <= covered <= 1.0, covered
-    width = {n: np.mean([r["high"][0] - r["low"][0] for r in (interval(n) for _ in range(10))])
-             for n in (40, 160)}  # fmt: skip
+    width = {
+        n: np.mean([r["high"][0] - r["low"][0] for r in (interval(n) for _ in range(10))])
+        for n in (40, 160)
+    }
     assert 0.35 < width[160] / width[40] < 0.7, width  # 1/√4 = 0.5
 
 
@@ -207,9 +228,14 @@ def test_representative_says_when_the_intervals_cannot_decide():
     widths = {100: 0.6, 200: 0.16, 300: 0.04}  # Q3 − Q1 = width / 2
     out = summary.representative(
         _on_axis({n: _seeds(0.8, w) for n, w in widths.items()}),
-        {"variable": "k0", "parameter": "grains", "better": "larger", "tolerance": 0.1,
-         "paper": 200},
-    )  # fmt: skip
+        {
+            "variable": "k0",
+            "parameter": "grains",
+            "better": "larger",
+            "tolerance": 0.1,
+            "paper": 200,
+        },
+    )
     assert out["n"] == [4, 4, 4]
     assert out["spread"][1] == pytest.approx(0.08)
     assert out["spread_low"][1] < 0.08 and out["spread_high"][1] > 0.1
@@ -232,11 +258,15 @@ def _gathered(runs: list[dict]) -> xr.Dataset:
     pad = [np.pad(r[k], (0, n - len(r[k])), constant_values=np.nan) for r in runs for k in "f"]
     k0 = [np.pad(r["k0"], (0, n - len(r["k0"])), constant_values=np.nan) for r in runs]
     return xr.Dataset(
-        {"dissolved_fraction": (("run", "iteration"), np.array(pad)),
-         "k0": (("run", "iteration"), np.array(k0))},
-        coords={"radius_step": ("run", [r["radius_step"] for r in runs]),
-                "seed": ("run", [r["seed"] for r in runs])},
-    )  # fmt: skip
+        {
+            "dissolved_fraction": (("run", "iteration"), np.array(pad)),
+            "k0": (("run", "iteration"), np.array(k0)),
+        },
+        coords={
+            "radius_step": ("run", [r["radius_step"] for r in runs]),
+            "seed": ("run", [r["seed"] for r in runs]),
+        },
+    )
 
 
 def test_time_step_compares_each_step_with_the_finest_on_the_same_samples():
@@ -245,16 +275,28 @@ def test_time_step_compares_each_step_with_the_finest_on_the_same_samples():
     a tolerance of 0.05 the representative step is 0.01, whatever the seed-to-seed offsets."""
     runs = []
     for seed in range(5):
-        runs += [_stepped(0.002, seed, 0.0, 0.0), _stepped(0.005, seed, 0.01, 0.0),
-                 _stepped(0.01, seed, 0.03, 0.3), _stepped(0.02, seed, 0.08, 0.0)]  # fmt: skip
+        runs += [
+            _stepped(0.002, seed, 0.0, 0.0),
+            _stepped(0.005, seed, 0.01, 0.0),
+            _stepped(0.01, seed, 0.03, 0.3),
+            _stepped(0.02, seed, 0.08, 0.0),
+        ]
     gathered = _gathered(runs)
-    dev = stats.deviation(gathered, "k0", "dissolved_fraction", "radius_step", 0.002, ["seed"],
-                          0.1)  # fmt: skip
+    dev = stats.deviation(gathered, "k0", "dissolved_fraction", "radius_step", 0.002, ["seed"], 0.1)
     assert dev.sizes["run"] == 15
-    np.testing.assert_allclose(dev["deviation"].values[dev["radius_step"].values == 0.01], 0.03,
-                               rtol=1e-9)  # fmt: skip
-    out = summary.time_step(gathered, {"variable": "k0", "parameter": "radius_step",
-                                       "tolerance": 0.05, "paper": 0.005, "step": 0.01})
+    np.testing.assert_allclose(
+        dev["deviation"].values[dev["radius_step"].values == 0.01], 0.03, rtol=1e-9
+    )
+    out = summary.time_step(
+        gathered,
+        {
+            "variable": "k0",
+            "parameter": "radius_step",
+            "tolerance": 0.05,
+            "paper": 0.005,
+            "step": 0.01,
+        },
+    )
     assert out["values"] == [0.005, 0.01, 0.02] and out["pairs"] == [5, 5, 5]
     np.testing.assert_allclose(out["deviation"], [0.01, 0.03, 0.08], rtol=1e-9)
     assert out["representative"] == 0.01 and out["agrees_with_paper"] is False

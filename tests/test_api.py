@@ -8,10 +8,15 @@ import pfdem
 
 
 def test_a_case_runs_from_python_into_a_run_file_it_opens(tmp_path):
-    config = pfdem.defaults("disk_dissolution", "quick", {
-        "case_params.sample.grains": 12, "case_params.radius_step": 0.05,
-        "case_params.target_dissolved": 0.3,
-    })  # fmt: skip
+    config = pfdem.defaults(
+        "disk_dissolution",
+        "quick",
+        {
+            "case_params.sample.grains": 12,
+            "case_params.radius_step": 0.05,
+            "case_params.target_dissolved": 0.3,
+        },
+    )
     run = pfdem.run(config, tmp_path / "disks.nc")
     assert run.sizes["iteration"] > 1 and run.attrs["case"] == "disk_dissolution"
     assert pfdem.load_config(run.attrs["config"]) == config
@@ -25,10 +30,15 @@ def test_a_run_stopped_after_its_first_checkpoint_resumes_from_python(tmp_path):
     (as a kill leaves it) to the same records as a run from start to end, bit for bit."""
     from pfdem import driver
 
-    config = pfdem.defaults("disk_dissolution", "quick", {
-        "case_params.sample.grains": 12, "case_params.radius_step": 0.05,
-        "case_params.target_dissolved": 0.3,
-    })  # fmt: skip
+    config = pfdem.defaults(
+        "disk_dissolution",
+        "quick",
+        {
+            "case_params.sample.grains": 12,
+            "case_params.radius_step": 0.05,
+            "case_params.target_dissolved": 0.3,
+        },
+    )
     whole = pfdem.run(config, tmp_path / "whole.nc")
     case = pfdem.case("disk_dissolution")
     driver.start(case, config, case.build(config), tmp_path / "cut.nc", {})
@@ -43,7 +53,9 @@ def test_a_sample_is_the_one_its_case_builds(tmp_path):
     made = pfdem.sample(config)
     assert made.converged and made.grains.count == 20 and made.square.any()
     stage = pfdem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
-    case = pfdem.case("oedometer_acid")  # its build is this sample relaxed: the same k0, bit for bit
+    case = pfdem.case(
+        "oedometer_acid"
+    )  # its build is this sample relaxed: the same k0, bit for bit
     k0 = case.record(case.build(config))["k0"]
     assert pfdem.measure(stage.grains, stage.walls, stage.contacts).k0 == k0
     with pytest.raises(pfdem.ConfigError, match="builds no oedometer sample"):

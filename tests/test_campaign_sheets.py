@@ -46,26 +46,49 @@ def _write(root, text):
 SHEET = "profile shape fraction seed\nsmoke square 0.15 0\nquick disk 0.05 0\npaper disk 0.05 0\n"
 
 
-@pytest.mark.parametrize("text, message", [
-    ("profile shape fraction seed colour\nsmoke square 0.15 0 red\n",
-     "campaign 'acid': runs.tsv has columns ['colour'] that are not in campaign.yaml's 'columns'"),
-    ("shape fraction seed\nsquare 0.15 0\n", "campaign 'acid': runs.tsv has no 'profile' column"),
-    ("profile shape fraction seed\nsmoke square 0.15 0\nquick disk 0.05 0\n",
-     "campaign 'acid': runs.tsv has no row for profile 'paper'"),
-    (SHEET + "quik disk 0.05 1\n", "campaign 'acid': runs.tsv has rows of profiles ['quik'], "
-     "which campaign.yaml's 'profiles' does not define"),
-    (SHEET.replace("quick disk 0.05 0", "quick disk 0.05 one"),
-     "campaign 'acid': runs.tsv row 2 (line 3), column 'seed': 'one' is not of type 'integer'"),
-    (SHEET.replace("paper disk 0.05", "paper disk five"),
-     "campaign 'acid': runs.tsv row 3 (line 4), column 'fraction': 'five' is not of type 'number'"),
-    (SHEET.replace("smoke square", "smoke 'square;rm'"),
-     "campaign 'acid': runs.tsv row 1 (line 2), column 'shape': \"'square;rm'\" does not match "
-     "'^[a-z][a-z0-9_]*$'"),
-    (SHEET + "quick disk 0.05 0\n", "campaign 'acid': runs.tsv rows [2, 4] are the same run "
-     "written twice"),
-    (SHEET.replace("0.05 0\npaper", "nan 0\npaper"),
-     "campaign 'acid': runs.tsv row 2 (line 3), column 'fraction': 'nan' is not of type 'number'"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        (
+            "profile shape fraction seed colour\nsmoke square 0.15 0 red\n",
+            "campaign 'acid': runs.tsv has columns ['colour'] that are not in campaign.yaml's 'columns'",
+        ),
+        (
+            "shape fraction seed\nsquare 0.15 0\n",
+            "campaign 'acid': runs.tsv has no 'profile' column",
+        ),
+        (
+            "profile shape fraction seed\nsmoke square 0.15 0\nquick disk 0.05 0\n",
+            "campaign 'acid': runs.tsv has no row for profile 'paper'",
+        ),
+        (
+            SHEET + "quik disk 0.05 1\n",
+            "campaign 'acid': runs.tsv has rows of profiles ['quik'], "
+            "which campaign.yaml's 'profiles' does not define",
+        ),
+        (
+            SHEET.replace("quick disk 0.05 0", "quick disk 0.05 one"),
+            "campaign 'acid': runs.tsv row 2 (line 3), column 'seed': 'one' is not of type 'integer'",
+        ),
+        (
+            SHEET.replace("paper disk 0.05", "paper disk five"),
+            "campaign 'acid': runs.tsv row 3 (line 4), column 'fraction': 'five' is not of type 'number'",
+        ),
+        (
+            SHEET.replace("smoke square", "smoke 'square;rm'"),
+            "campaign 'acid': runs.tsv row 1 (line 2), column 'shape': \"'square;rm'\" does not match "
+            "'^[a-z][a-z0-9_]*$'",
+        ),
+        (
+            SHEET + "quick disk 0.05 0\n",
+            "campaign 'acid': runs.tsv rows [2, 4] are the same run written twice",
+        ),
+        (
+            SHEET.replace("0.05 0\npaper", "nan 0\npaper"),
+            "campaign 'acid': runs.tsv row 2 (line 3), column 'fraction': 'nan' is not of type 'number'",
+        ),
+    ],
+)
 def test_a_sheet_that_cannot_be_run_is_refused_naming_where(acid, text, message):
     _write(acid, text)
     with pytest.raises(campaigns.CampaignError) as err:
@@ -75,8 +98,11 @@ def test_a_sheet_that_cannot_be_run_is_refused_naming_where(acid, text, message)
 
 def test_an_empty_cell_is_refused_naming_its_column(acid):
     _write(acid, SHEET.replace("quick disk 0.05 0", "quick disk  0"))
-    with pytest.raises(campaigns.CampaignError, match=r"^campaign 'acid': runs.tsv row 2 "
-                       r"\(line 3\), column 'fraction': '' is not of type 'number'$"):
+    with pytest.raises(
+        campaigns.CampaignError,
+        match=r"^campaign 'acid': runs.tsv row 2 "
+        r"\(line 3\), column 'fraction': '' is not of type 'number'$",
+    ):
         campaigns.load("acid", "quick", acid)
 
 
@@ -84,8 +110,11 @@ def test_a_column_without_a_declared_type_is_refused(acid):
     path = acid / "acid" / "campaign.yaml"
     path.write_text(path.read_text().replace("columns:", "columns:\n  colour: dem.colour"))
     _write(acid, "profile shape fraction seed colour\nsmoke square 0.15 0 red\n")
-    with pytest.raises(campaigns.CampaignError, match=r"^campaign 'acid': runs.tsv has columns "
-                       r"\['colour'\] whose type campaigns/runs.schema.yaml does not declare$"):
+    with pytest.raises(
+        campaigns.CampaignError,
+        match=r"^campaign 'acid': runs.tsv has columns "
+        r"\['colour'\] whose type campaigns/runs.schema.yaml does not declare$",
+    ):
         campaigns.load("acid", "quick", acid)
 
 
@@ -108,11 +137,17 @@ def test_a_run_sets_the_case_profile_the_overrides_and_its_row_each_quoted():
     run = "shape~square_fraction~0.15_seed~1"
     words = shlex.split(campaigns.set_arguments(acid, "quick", run))
     settings = acid["definition"]["profiles"]["quick"]
-    expected = (["--profile", settings["case_profile"]] if "case_profile" in settings else [])
+    expected = ["--profile", settings["case_profile"]] if "case_profile" in settings else []
     for key, value in settings.get("set", {}).items():
         expected += ["--set", f"{key}={value}"]
-    expected += ["--set", "case_params.sample.dissolvable_shape=square",
-                 "--set", "case_params.sample.dissolvable_fraction=0.15", "--set", "run.seed=1"]
+    expected += [
+        "--set",
+        "case_params.sample.dissolvable_shape=square",
+        "--set",
+        "case_params.sample.dissolvable_fraction=0.15",
+        "--set",
+        "run.seed=1",
+    ]
     assert words == expected
 
 
@@ -122,6 +157,11 @@ def test_a_campaign_targets_its_gathered_file_sheet_figures_and_pictures():
     files = campaigns.targets("smoke", smoke, "out", "gif")
     assert files[:2] == ["out/smoke/gathered.nc", "out/smoke/runs.tsv"]
     figures = [f"out/smoke/figures/{f['name']}.png" for f in spec.get("figures", [])]
-    assert files[2:2 + len(figures)] == figures
-    assert len(files) == (2 + len(figures) + 2 * ("summary" in spec) + ("andrade" in spec)
-                          + 2 * bool(spec.get("pictures")))
+    assert files[2 : 2 + len(figures)] == figures
+    assert len(files) == (
+        2
+        + len(figures)
+        + 2 * ("summary" in spec)
+        + ("andrade" in spec)
+        + 2 * bool(spec.get("pictures"))
+    )

@@ -53,11 +53,18 @@ def test_coarse_outlines_miss_small_contacts():
 
 
 def _sample_config(**sets):
-    words = [f"{k}={v}" for k, v in {
-        "case_params.study": "sample", "case_params.sample.grains": 12,
-        "case_params.sample_vertices": "[10, 40]", "case_params.polygon_steps": 300,
-        "case_params.trace_every": 150, "dem.friction_grain_grain": 0.0, **sets,
-    }.items()]  # fmt: skip
+    words = [
+        f"{k}={v}"
+        for k, v in {
+            "case_params.study": "sample",
+            "case_params.sample.grains": 12,
+            "case_params.sample_vertices": "[10, 40]",
+            "case_params.polygon_steps": 300,
+            "case_params.trace_every": 150,
+            "dem.friction_grain_grain": 0.0,
+            **sets,
+        }.items()
+    ]
     return resolve("discretisation", None, words)
 
 
@@ -82,24 +89,35 @@ def test_sample_study_discretises_the_same_disks_for_every_n():
     snap = discretisation.snapshot(states[0])
     assert snap["vertices"].shape == (12, 40, 2)  # 10-gon stored with each vertex repeated
     np.testing.assert_allclose(
-        polygon.area(snap["vertices"]), polygon.area(polygon.rotate(
-            states[0].loading.grains.shape, states[0].loading.grains.angle)), rtol=1e-5,
-    )  # fmt: skip
+        polygon.area(snap["vertices"]),
+        polygon.area(
+            polygon.rotate(states[0].loading.grains.shape, states[0].loading.grains.angle)
+        ),
+        rtol=1e-5,
+    )
 
 
 def test_overlap_study_iterates_over_every_n_and_overlap():
     """One iteration per (n, δ) pair, in order, each with its quartiles of the relative error."""
-    config = resolve("discretisation", None, [
-        "case_params.overlap_vertices=[10, 20]", "case_params.overlaps=[0.1, 0.2]",
-        "case_params.rotations=20",
-    ])  # fmt: skip
+    config = resolve(
+        "discretisation",
+        None,
+        [
+            "case_params.overlap_vertices=[10, 20]",
+            "case_params.overlaps=[0.1, 0.2]",
+            "case_params.rotations=20",
+        ],
+    )
     state = discretisation.build(config)
     seen = [discretisation.record(state)]
     while not discretisation.done(state, config):
         state = discretisation.step(state, config)
         seen.append(discretisation.record(state))
     assert [(r["n_vertices"], r["overlap_true"]) for r in seen] == [
-        (10, 0.1), (10, 0.2), (20, 0.1), (20, 0.2)
+        (10, 0.1),
+        (10, 0.2),
+        (20, 0.1),
+        (20, 0.2),
     ]
     for r in seen:
         assert r["overlap_error_gg_q1"] <= r["overlap_error_gg_median"] <= r["overlap_error_gg_q3"]

@@ -46,7 +46,9 @@ def test_each_iteration_removes_radius_step_of_the_mean_radius(built, config):
     d = state.grains.kind == DISSOLVABLE
     dr = 0.05 * built.initial_radius.mean()
     np.testing.assert_allclose(state.grains.radius[d], built.initial_radius[d] - n * dr, rtol=1e-12)
-    expected = 1 - ((built.initial_radius[d] - n * dr) ** 2).sum() / (built.initial_radius[d] ** 2).sum()
+    expected = (
+        1 - ((built.initial_radius[d] - n * dr) ** 2).sum() / (built.initial_radius[d] ** 2).sum()
+    )
     assert fractions[-1] == pytest.approx(expected, rel=1e-12)
     assert fractions[-1] >= 0.3 > fractions[-2]
     assert np.all(np.diff(fractions) > 0)
@@ -70,7 +72,9 @@ def test_the_control_runs_the_same_iterations_and_removes_nothing(built, config)
     d = built.grains.kind == DISSOLVABLE
     dr = 0.05 * built.initial_radius.mean()
     r0 = built.initial_radius[d]
-    expected = [1 - ((r0 - k * dr) ** 2).sum() / (r0**2).sum() for k in range(1, len(scheduled) + 1)]
+    expected = [
+        1 - ((r0 - k * dr) ** 2).sum() / (r0**2).sum() for k in range(1, len(scheduled) + 1)
+    ]
     np.testing.assert_allclose(scheduled, expected, rtol=1e-12)
     assert scheduled[-1] >= 0.3 > scheduled[-2]  # the dissolution run's stop, same n
 
@@ -85,8 +89,9 @@ def test_every_state_is_an_equilibrium_measured_against_the_built_height(built, 
     _, _, y0, y1 = box(after.walls)
     rec = case.record(after)
     assert after.iteration == 1 and after.reference_height == built.reference_height
-    assert rec["vertical_strain"] == pytest.approx((built.reference_height - (y1 - y0))
-                                                   / built.reference_height, rel=1e-12)  # fmt: skip
+    assert rec["vertical_strain"] == pytest.approx(
+        (built.reference_height - (y1 - y0)) / built.reference_height, rel=1e-12
+    )
     assert rec["dem_steps"] == after.relaxation.steps > 0 and rec["converged"] == 1
     assert after.initial_radius is built.initial_radius
 
@@ -98,8 +103,14 @@ def test_the_checkpoint_names_the_equilibrium_fields_at_the_top(built, tmp_path)
     checkpoint.save(path, built)
     with np.load(path) as archive:
         names = set(archive.files)
-    assert {"state.iteration", "state.grains.position", "state.reference_height",
-            "state.relaxation.steps", "state.initial_radius", "state.scheduled"} <= names  # fmt: skip
+    assert {
+        "state.iteration",
+        "state.grains.position",
+        "state.reference_height",
+        "state.relaxation.steps",
+        "state.initial_radius",
+        "state.scheduled",
+    } <= names
 
 
 def test_resume_from_checkpoint_is_identical(built, config, tmp_path):

@@ -56,7 +56,9 @@ def test_dissolvable_grains_lose_the_target_size_and_keep_their_density(states, 
     r_b = np.sqrt(polygon.area(b.grains.shape[diss_b]) / np.pi)
     depth = config.case_params.size_step * r_a.mean()
     assert np.mean(r_a - r_b) == pytest.approx(depth, rel=0.10)
-    np.testing.assert_allclose(b.grains.mass[diss_b], b.grains.density[diss_b] * polygon.area(b.grains.shape[diss_b]))
+    np.testing.assert_allclose(
+        b.grains.mass[diss_b], b.grains.density[diss_b] * polygon.area(b.grains.shape[diss_b])
+    )
 
 
 def test_recorded_dissolved_area_is_the_sum_of_the_area_losses(states):
@@ -65,9 +67,12 @@ def test_recorded_dissolved_area_is_the_sum_of_the_area_losses(states):
     diss_ids = a.dissolvable_ids
     now = np.zeros(len(a.initial_area))
     now[b.grains.ident] = polygon.area(b.grains.shape)
-    assert rec["dissolved_area"] == pytest.approx(float((a.initial_area - now)[diss_ids].sum()), rel=1e-12)
+    assert rec["dissolved_area"] == pytest.approx(
+        float((a.initial_area - now)[diss_ids].sum()), rel=1e-12
+    )
     assert rec["dissolved_fraction"] == pytest.approx(
-        rec["dissolved_area"] / a.initial_area[diss_ids].sum(), rel=1e-12)
+        rec["dissolved_area"] / a.initial_area[diss_ids].sum(), rel=1e-12
+    )
     # the rate control's first interval lands on the schedule (measured 0.41 % short)
     assert rec["dissolved_fraction"] == pytest.approx(rec["scheduled_fraction"], rel=0.01)
 
@@ -104,12 +109,31 @@ def test_quick_run_writes_every_variable_with_units_and_resumes_identically(tmp_
     whole, resumed = kill_and_resume(path, "pfdem.cases.oedometer_acid", 1, tmp_path)
     assert_same_records(whole, resumed)
     expected = {
-        "dissolved_fraction", "dissolved_fraction_total", "k0", "sigma_I", "sigma_II",
-        "box_height", "vertical_strain", "compacity", "compacity_net", "contacts_uu",
-        "contacts_ud", "contacts_dd", "coordination", "dissolvable_left", "size_reduction",
-        "dem_steps", "converged", "wall_time_dem", "wall_time_pf", "wall_time_coupling",
-        "vertices", "contact_fn", "contact_i", "contact_j",
-    }  # fmt: skip
+        "dissolved_fraction",
+        "dissolved_fraction_total",
+        "k0",
+        "sigma_I",
+        "sigma_II",
+        "box_height",
+        "vertical_strain",
+        "compacity",
+        "compacity_net",
+        "contacts_uu",
+        "contacts_ud",
+        "contacts_dd",
+        "coordination",
+        "dissolvable_left",
+        "size_reduction",
+        "dem_steps",
+        "converged",
+        "wall_time_dem",
+        "wall_time_pf",
+        "wall_time_coupling",
+        "vertices",
+        "contact_fn",
+        "contact_i",
+        "contact_j",
+    }
     assert expected <= set(whole.data_vars)
     assert whole.sizes["iteration"] == 4
     for name in whole.data_vars:
@@ -119,8 +143,14 @@ def test_quick_run_writes_every_variable_with_units_and_resumes_identically(tmp_
 @pytest.mark.parametrize(
     "assignment, message",
     [
-        ("case_params.sample.dissolvable_fraction=1.5", "case_params.sample.dissolvable_fraction = 1.5 is out of range"),
-        ("case_params.sample.dissolvable_shape=triangle", "case_params.sample.dissolvable_shape: 'triangle' is not allowed; choose one of disk, square"),
+        (
+            "case_params.sample.dissolvable_fraction=1.5",
+            "case_params.sample.dissolvable_fraction = 1.5 is out of range",
+        ),
+        (
+            "case_params.sample.dissolvable_shape=triangle",
+            "case_params.sample.dissolvable_shape: 'triangle' is not allowed; choose one of disk, square",
+        ),
     ],
 )
 def test_bad_config_fails_in_one_line(assignment, message):

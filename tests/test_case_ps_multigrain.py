@@ -111,13 +111,26 @@ def test_shared_variables_never_hold_two_touching_grains(short_run):
         ws = ps.mesh(state, config)
         ctx = ws.ctx
         assert len(state.sources.fields.eta) < state.grains.count
-        gap = np.linalg.norm(state.sources.colouring.centre[:, None] - state.sources.colouring.centre[None], axis=-1)
-        conflict = gap < state.sources.colouring.reach[:, None] + state.sources.colouring.reach[None] + margin
+        gap = np.linalg.norm(
+            state.sources.colouring.centre[:, None] - state.sources.colouring.centre[None], axis=-1
+        )
+        conflict = (
+            gap
+            < state.sources.colouring.reach[:, None] + state.sources.colouring.reach[None] + margin
+        )
         same = state.sources.colouring.variable[:, None] == state.sources.colouring.variable[None]
         np.fill_diagonal(conflict, False)
         assert not np.any(conflict & same)
-        eta_g = pressure.split(state.sources.fields.eta, state.sources.colouring.variable, state.sources.colouring.centre, state.sources.colouring.reach, ctx.x)
-        np.testing.assert_array_equal(pressure.merge(eta_g, state.sources.colouring.variable), state.sources.fields.eta)
+        eta_g = pressure.split(
+            state.sources.fields.eta,
+            state.sources.colouring.variable,
+            state.sources.colouring.centre,
+            state.sources.colouring.reach,
+            ctx.x,
+        )
+        np.testing.assert_array_equal(
+            pressure.merge(eta_g, state.sources.colouring.variable), state.sources.fields.eta
+        )
         grow = ndimage.binary_dilation(np.pad(ws.structure, 1))  # the element plus one node
         support = [pf.to_image(ctx, e > 1e-6) for e in eta_g]
         for v in range(len(state.sources.fields.eta)):
@@ -137,7 +150,13 @@ def test_fields_follow_the_grains(short_run):
     config, states = short_run
     ctx = ps.mesh(states[-1], config).ctx
     for state in states[1:]:
-        eta_g = pressure.split(state.sources.fields.eta, state.sources.colouring.variable, state.sources.colouring.centre, state.sources.colouring.reach, ctx.x)
+        eta_g = pressure.split(
+            state.sources.fields.eta,
+            state.sources.colouring.variable,
+            state.sources.colouring.centre,
+            state.sources.colouring.reach,
+            ctx.x,
+        )
         polygons = dem.world_vertices(state.grains)
         for g, e in enumerate(eta_g):
             found = pf_to_dem.extract(pf.to_image(ctx, e), ctx.xs, ctx.ys, 80)

@@ -123,9 +123,17 @@ def test_run_file_holds_the_fields_of_each_snapshot(tmp_path):
     precision, and fields_every thins them out."""
     config = tmp_path / "c.yaml"
     config.write_text(
-        pfdem("defaults", CASE, "--profile", "quick", "--set", "run.max_iterations=2",
-              "--set", "run.fields_every=2").stdout
-    )  # fmt: skip
+        pfdem(
+            "defaults",
+            CASE,
+            "--profile",
+            "quick",
+            "--set",
+            "run.max_iterations=2",
+            "--set",
+            "run.fields_every=2",
+        ).stdout
+    )
     run = tmp_path / "r.nc"
     pfdem("run", str(config), "-o", str(run), "-q")
     ds = netcdf.open_run(run)
@@ -140,7 +148,10 @@ def test_run_file_holds_the_fields_of_each_snapshot(tmp_path):
     assert "snapshot_time" in ds["eta"].coords
     for j in range(2):
         np.testing.assert_allclose(
-            ds["eta"][2, j].values, pf.to_image(ctx, state.sources.fields.eta[j]), rtol=1e-6, atol=1e-7
+            ds["eta"][2, j].values,
+            pf.to_image(ctx, state.sources.fields.eta[j]),
+            rtol=1e-6,
+            atol=1e-7,
         )
     np.testing.assert_allclose(
         ds["solute"][2].values, pf.to_image(ctx, state.sources.fields.c), rtol=1e-6, atol=1e-12

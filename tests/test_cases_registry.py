@@ -26,14 +26,30 @@ def test_a_case_from_another_package_is_listed_run_and_recorded(tmp_path):
     site, source = tmp_path / "site", tmp_path / "stepped_loading"
     shutil.copytree(EXAMPLE, source)  # the build leaves its files beside the sources
     subprocess.run(
-        [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(site),
-         str(source)], check=True, capture_output=True,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--no-deps",
+            "--target",
+            str(site),
+            str(source),
+        ],
+        check=True,
+        capture_output=True,
+    )
     env = {**os.environ, "PYTHONPATH": str(site)}
 
     def pfdem(*args) -> str:
-        done = subprocess.run([sys.executable, "-m", "pfdem", *args], capture_output=True,
-                              text=True, env=env, cwd=tmp_path)  # fmt: skip
+        done = subprocess.run(
+            [sys.executable, "-m", "pfdem", *args],
+            capture_output=True,
+            text=True,
+            env=env,
+            cwd=tmp_path,
+        )
         assert done.returncode == 0, done.stderr
         return done.stdout
 
@@ -68,5 +84,7 @@ def test_a_case_without_a_dissolvable_population_refuses_one(case):
     """The cases that draw no dissolvable grains (or none of the sample's) say so in one line
     that names the key, before any work is done."""
     config = resolve(case, "quick", ["case_params.sample.dissolvable_fraction=0.1"])
-    with pytest.raises(ConfigError, match=r"^case_params\.sample\.dissolvable_fraction must be 0: "):
+    with pytest.raises(
+        ConfigError, match=r"^case_params\.sample\.dissolvable_fraction must be 0: "
+    ):
         cases.get(case).build(config)

@@ -49,7 +49,9 @@ def test_relaxations_not_converged_are_counted_or_fail_the_run(tmp_path, tiny_co
     info = pfdem("info", str(run)).stdout
     assert f"0 of {ds.sizes['iteration']} converged" in info and "iterations [0, 1," in info
     failing = tmp_path / "fail.yaml"
-    failing.write_text(capped.read_text().replace("on_not_converged: warn", "on_not_converged: fail"))
+    failing.write_text(
+        capped.read_text().replace("on_not_converged: warn", "on_not_converged: fail")
+    )
     done = pfdem("run", str(failing), "-o", str(tmp_path / "fail.nc"), "-q", check=False)
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert "not converged after 10 steps" in done.stderr and "'fail'" in done.stderr
@@ -128,9 +130,11 @@ def test_info_refuses_foreign_and_oversized_files_without_reading_them(tmp_path,
         nc.createDimension("iteration", 2_000_000_000)
         nc.createVariable("converged", "i1", ("iteration",), fill_value=1)
     assert crafted.stat().st_size < 100_000
-    for path, message in ((text, "is not a netCDF file pfdem can read"),
-                          (foreign, "is not a pfdem run file"),
-                          (crafted, "declares 2000000000 records but its config allows")):
+    for path, message in (
+        (text, "is not a netCDF file pfdem can read"),
+        (foreign, "is not a pfdem run file"),
+        (crafted, "declares 2000000000 records but its config allows"),
+    ):
         done = pfdem("info", str(path), check=False)
         assert done.returncode == 2 and message in done.stderr, done.stderr
         assert "Traceback" not in done.stderr
@@ -139,8 +143,16 @@ def test_info_refuses_foreign_and_oversized_files_without_reading_them(tmp_path,
 @pytest.mark.parametrize(
     "case, assignment, message",
     [
-        ("oedometer_acid", "case_params.sample.grains=100000000000", "a sample of 100000000000 grains"),
-        ("disk_dissolution", "case_params.sample.grains=100000000000", "a sample of 100000000000 grains"),
+        (
+            "oedometer_acid",
+            "case_params.sample.grains=100000000000",
+            "a sample of 100000000000 grains",
+        ),
+        (
+            "disk_dissolution",
+            "case_params.sample.grains=100000000000",
+            "a sample of 100000000000 grains",
+        ),
         ("oedometer_acid", "phasefield.nodes_per_width=1000000", "a phase-field mesh of"),
         ("pressure_solution_two_grains", "case_params.radius=1000", "a phase-field mesh of"),
     ],
@@ -181,8 +193,9 @@ def _killed_at(config, output, target: str) -> None:
         ("pfdem.io.checkpoint:save", "restartable"),  # renamed, no checkpoint yet
     ],
 )
-def test_a_kill_in_the_first_write_leaves_a_run_that_starts_again(tmp_path, tiny_config,
-                                                                  target, left):
+def test_a_kill_in_the_first_write_leaves_a_run_that_starts_again(
+    tmp_path, tiny_config, target, left
+):
     """Killed while the run file and the first checkpoint are written: either no run file
     (a plain rerun works) or a run file holding only the built state and no checkpoint,
     which 'pfdem run' restarts without --force and 'pfdem resume' explains in one line."""
@@ -232,14 +245,23 @@ def test_resume_from_a_checkpoint_with_a_bad_member_is_a_one_line_error(tmp_path
         g = archive["state.grains.mass"].shape[0]
         kind = archive["state.grains.kind"]
     for key, value, message in (
-        ("state.grains.position", np.zeros((g, 3)),
-         f"has shape ({g}, 3), expected ({g}, 2) = (G, 2)"),
-        ("state.grains.mass", np.ones(g - 1),
-         f"has shape ({g - 1},), expected ({g},) = (G,): G = {g} in the other members of "
-         f"'state.grains'"),
-        ("state.grains.kind", kind.astype(float), f"has shape ({g},) of float64, expected (G,) "
-         "of int"),
-    ):  # fmt: skip
+        (
+            "state.grains.position",
+            np.zeros((g, 3)),
+            f"has shape ({g}, 3), expected ({g}, 2) = (G, 2)",
+        ),
+        (
+            "state.grains.mass",
+            np.ones(g - 1),
+            f"has shape ({g - 1},), expected ({g},) = (G,): G = {g} in the other members of "
+            f"'state.grains'",
+        ),
+        (
+            "state.grains.kind",
+            kind.astype(float),
+            f"has shape ({g},) of float64, expected (G,) of int",
+        ),
+    ):
         ckpt.write_bytes(good)
         rewrite_member(ckpt, key, value)
         done = pfdem("resume", str(run), check=False)
@@ -267,14 +289,22 @@ def test_kills_at_random_moments_of_the_start_leave_a_run_that_completes(tmp_pat
     for k, fraction in enumerate(np.random.default_rng(2024).uniform(0.4, 0.95, 5)):
         run = tmp_path / f"kill{k}" / "r.nc"
         run.parent.mkdir()
-        child = subprocess.Popen([sys.executable, "-m", "pfdem", "run", str(tiny_config), "-o",
-                                  str(run), "-q"], stderr=subprocess.DEVNULL)  # fmt: skip
+        child = subprocess.Popen(
+            [sys.executable, "-m", "pfdem", "run", str(tiny_config), "-o", str(run), "-q"],
+            stderr=subprocess.DEVNULL,
+        )
         time.sleep(fraction * duration)
         child.kill()
         assert child.wait() in (0, -9)
-        left = ("finished" if child.returncode == 0
-                else "resumable" if driver.checkpoint_path(run).exists()
-                else "restartable" if run.exists() else "nothing")  # fmt: skip
+        left = (
+            "finished"
+            if child.returncode == 0
+            else "resumable"
+            if driver.checkpoint_path(run).exists()
+            else "restartable"
+            if run.exists()
+            else "nothing"
+        )
         if left == "resumable":
             pfdem("resume", str(run), "-q")
         elif left != "finished":
@@ -290,10 +320,21 @@ def test_a_batch_run_logs_its_progress_and_a_finished_run_is_not_resumed(tmp_pat
     run = tmp_path / "r.nc"
     with open(tmp_path / "log", "w") as log:
         done = subprocess.run(
-            [sys.executable, "-m", "pfdem", "run", str(tiny_config), "-o", str(run),
-             "--log-every", "1"],
-            stdin=subprocess.DEVNULL, stdout=log, stderr=log,
-        )  # fmt: skip
+            [
+                sys.executable,
+                "-m",
+                "pfdem",
+                "run",
+                str(tiny_config),
+                "-o",
+                str(run),
+                "--log-every",
+                "1",
+            ],
+            stdin=subprocess.DEVNULL,
+            stdout=log,
+            stderr=log,
+        )
     text = (tmp_path / "log").read_text()
     assert done.returncode == 0, text
     assert "sample: loading 1 of 1 (disks, frictionless), at most 500000 steps" in text
@@ -344,8 +385,13 @@ def test_progress_bar_fits_80_columns_with_its_figures_in_order():
     import io
 
     out = io.StringIO()
-    record = {"iteration": 1234, "k0": 0.41234, "time": 12345.678, "vertical_strain": 0.0123,
-              "dissolved_fraction": 0.1534}  # fmt: skip
+    record = {
+        "iteration": 1234,
+        "k0": 0.41234,
+        "time": 12345.678,
+        "vertical_strain": 0.0123,
+        "dissolved_fraction": 0.1534,
+    }
     with driver.progress_bar(0.1, file=out, ncols=80, mininterval=0) as bar:
         for done in (0.25, 0.5, 0.999):
             bar.update(round(1000 * done) - bar.n)
@@ -364,7 +410,10 @@ def test_ctrl_c_names_the_next_command_for_where_the_run_stopped(tmp_path, tiny_
     """Ctrl-C during the sample build: start again with the same 'pfdem run' (there is no
     checkpoint to resume); during the iterations: 'pfdem resume'."""
     for where, expected in (
-        ("build", f"before the first checkpoint; start again with pfdem run {tiny_config} -o {tmp_path / 'r.nc'}\n"),
+        (
+            "build",
+            f"before the first checkpoint; start again with pfdem run {tiny_config} -o {tmp_path / 'r.nc'}\n",
+        ),
         ("step", f"continue with pfdem resume {tmp_path / 'r.nc'}\n"),
     ):
         script = (
@@ -399,7 +448,9 @@ def test_compile_runs_one_iteration_of_every_built_in_case(tmp_path, monkeypatch
     leaves nothing behind in the working folder."""
     monkeypatch.chdir(tmp_path)
     done = pfdem("compile")
-    assert set(driver.COMPILE_RUNS) == {n for n in driver.cases.available() if n != "stepped_loading"}
+    assert set(driver.COMPILE_RUNS) == {
+        n for n in driver.cases.available() if n != "stepped_loading"
+    }
     assert done.stderr.count("compiling the kernels of ") == len(driver.COMPILE_RUNS)
     assert re.fullmatch(r"numba kernels compiled and cached in [\d.]+ (s|min)\n", done.stdout)
     assert list(tmp_path.iterdir()) == []

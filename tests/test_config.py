@@ -40,7 +40,9 @@ def test_every_case_has_the_profiles_the_help_offers(case):
 
 
 def test_changed_values_round_trip():
-    config = load("case: disk_dissolution\nmaterial: {young_modulus: 1.5e+9, poisson_ratio: -0.2}\n")
+    config = load(
+        "case: disk_dissolution\nmaterial: {young_modulus: 1.5e+9, poisson_ratio: -0.2}\n"
+    )
     assert config.material.young_modulus == 1.5e9
     assert load(cfg.dumps(config)) == config
 
@@ -50,7 +52,9 @@ def test_a_nested_section_keeps_the_case_defaults_of_the_keys_not_given():
     config = load("case: oedometer_acid\ncase_params:\n  sample:\n    grains: 40\n")
     sample = config.case_params.sample
     assert (sample.grains, sample.dissolvable_fraction, sample.dissolvable_shape) == (
-        40, 0.15, "square"
+        40,
+        0.15,
+        "square",
     )
     assert resolve("oedometer_acid", None, ["case_params.sample.grains=40"]) == config
     assert resolve("pressure_solution_multigrain").case_params.sample.line_force_factor == 0.004
@@ -58,7 +62,10 @@ def test_a_nested_section_keeps_the_case_defaults_of_the_keys_not_given():
 
 def test_yaml_11_exponent_without_dot_is_read_as_number():
     """YAML 1.1 reads 70e9 as a string; a user writing it still gets a float."""
-    assert load("case: disk_dissolution\nmaterial: {young_modulus: 70e9}\n").material.young_modulus == 70e9
+    assert (
+        load("case: disk_dissolution\nmaterial: {young_modulus: 70e9}\n").material.young_modulus
+        == 70e9
+    )
 
 
 @pytest.mark.parametrize(
@@ -68,7 +75,10 @@ def test_yaml_11_exponent_without_dot_is_read_as_number():
             "case: disk_dissolution\nmaterial: {youngs_modulus: 1.0}",
             "unknown key 'material.youngs_modulus' (did you mean 'young_modulus'?)",
         ),
-        ("case: disk_dissolution\nmaterail: {}", "unknown key 'materail' (did you mean 'material'?)"),
+        (
+            "case: disk_dissolution\nmaterail: {}",
+            "unknown key 'materail' (did you mean 'material'?)",
+        ),
         (
             "case: disk_dissolution\nmaterial: {young_modulus: -7.0e+10}",
             "material.young_modulus = -70000000000.0 is out of range; allowed: value > 0.0",
@@ -83,38 +93,61 @@ def test_yaml_11_exponent_without_dot_is_read_as_number():
             "dem.restitution = 0.0 is out of range; allowed: value > 0.0 and value <= 1.0",
         ),
         ("case: disk_dissolution\ndem: {restitution: 1.2}", "dem.restitution"),
-        ("case: disk_dissolution\ndem: {dt_fraction: 0.5}",
-         "dem.dt_fraction = 0.5 is out of range; allowed: value > 0.0 and value <= 0.2"),
-        ("case: disk_dissolution\ndem: {max_steps: 10.5}", "dem.max_steps: expected an integer, got 10.5"),
+        (
+            "case: disk_dissolution\ndem: {dt_fraction: 0.5}",
+            "dem.dt_fraction = 0.5 is out of range; allowed: value > 0.0 and value <= 0.2",
+        ),
+        (
+            "case: disk_dissolution\ndem: {max_steps: 10.5}",
+            "dem.max_steps: expected an integer, got 10.5",
+        ),
         (
             "case: disk_dissolution\nmaterial: {density: stone}",
             "material.density: expected a number, got 'stone'",
         ),
-        ("case: disk_dissolution\nmaterial: {density: true}", "material.density: expected a number, got True"),
+        (
+            "case: disk_dissolution\nmaterial: {density: true}",
+            "material.density: expected a number, got True",
+        ),
         ("case: disk_dissolution\nmaterial: [1, 2]", "material: expected a mapping"),
         ("case: nope", "unknown case 'nope'; available:"),
         ("material: {}", "missing key 'case'"),
         ("case: disk_dissolution\nmaterial: {density: [1", "not valid YAML at line"),
         # strict YAML: what YAML 1.1 would silently read otherwise
-        ("case: disk_dissolution\nrun: {seed: 1}\nrun: {seed: 2}",
-         "line 3, column 1: duplicate key 'run' (first given at line 2)"),
-        ("case: disk_dissolution\ncase: oedometer_acid", "duplicate key 'case' (first given at line 1)"),
+        (
+            "case: disk_dissolution\nrun: {seed: 1}\nrun: {seed: 2}",
+            "line 3, column 1: duplicate key 'run' (first given at line 2)",
+        ),
+        (
+            "case: disk_dissolution\ncase: oedometer_acid",
+            "duplicate key 'case' (first given at line 1)",
+        ),
         ("case: disk_dissolution\nrun: {seed: 010}", "'010' is an integer in another notation"),
         ("case: disk_dissolution\nrun: {seed: 0x10}", "'0x10' is an integer in another notation"),
         ("case: disk_dissolution\nrun: {seed: 1:30}", "'1:30' is an integer in another notation"),
         ("case: disk_dissolution\ncase_params: {dissolve: off}", "'off' is a boolean in YAML 1.1"),
-        ("case: disk_dissolution\nrun: {seed: 18446744073709551616}",
-         "run.seed = 18446744073709551616 is out of range; allowed: value >= 0 and value <= 9223"),
+        (
+            "case: disk_dissolution\nrun: {seed: 18446744073709551616}",
+            "run.seed = 18446744073709551616 is out of range; allowed: value >= 0 and value <= 9223",
+        ),
         ("case: " + "[" * 2000 + "]" * 2000, "nested deeper than 20 levels"),
         # nested sections: the full dotted key, and where a key moved to
-        ("case: oedometer_acid\ncase_params: {sample: {grains: 1}}",
-         "case_params.sample.grains = 1 is out of range; allowed: value >= 2"),
-        ("case: oedometer_acid\ncase_params: {sample: {grain: 10}}",
-         "unknown key 'case_params.sample.grain' (did you mean 'grains'?)"),
-        ("case: oedometer_acid\ncase_params: {grains: 60}",
-         "unknown key 'case_params.grains' (did you mean 'case_params.sample.grains'?)"),
-        ("case: oedometer_acid\ncase_params: {sample: [1, 2]}",
-         "case_params.sample: expected a mapping"),
+        (
+            "case: oedometer_acid\ncase_params: {sample: {grains: 1}}",
+            "case_params.sample.grains = 1 is out of range; allowed: value >= 2",
+        ),
+        (
+            "case: oedometer_acid\ncase_params: {sample: {grain: 10}}",
+            "unknown key 'case_params.sample.grain' (did you mean 'grains'?)",
+        ),
+        (
+            "case: oedometer_acid\ncase_params: {grains: 60}",
+            "unknown key 'case_params.grains' (did you mean 'case_params.sample.grains'?)",
+        ),
+        (
+            "case: oedometer_acid\ncase_params: {sample: [1, 2]}",
+            "case_params.sample: expected a mapping",
+        ),
     ],
 )
 def test_bad_input_gives_one_line_error_naming_the_key(text, expected):

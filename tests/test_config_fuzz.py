@@ -14,11 +14,17 @@ from pfdem import config as cfg
 from pfdem import resolution
 
 scalars = st.one_of(
-    st.none(), st.booleans(), st.integers(min_value=-(2**70), max_value=2**70),
-    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12),
-)  # fmt: skip
+    st.none(),
+    st.booleans(),
+    st.integers(min_value=-(2**70), max_value=2**70),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=12),
+)
 values = st.recursive(
-    scalars, lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
+    scalars,
+    lambda inner: (
+        st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3)
+    ),
     max_leaves=8,
 )
 
@@ -30,10 +36,19 @@ def _defaults(case: str) -> dict:
     return cfg.safe_load(cfg.dumps(resolution.resolve(case), commented=False))
 
 
-@pytest.mark.parametrize("case", ["disk_dissolution", "oedometer_acid", "pressure_solution_two_grains",
-                                  "pressure_solution_multigrain", "discretisation"])
-@settings(max_examples=150, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "disk_dissolution",
+        "oedometer_acid",
+        "pressure_solution_two_grains",
+        "pressure_solution_multigrain",
+        "discretisation",
+    ],
+)
+@settings(
+    max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 @given(data=st.data())
 def test_mutated_config_loads_or_fails_in_one_line(case, data):
     """Replace, delete or add one to three keys with arbitrary YAML values (numbers out of

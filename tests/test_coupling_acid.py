@@ -14,8 +14,9 @@ from pfdem.geometry import polygon, sphericity
 PARAMS = PhaseFieldParams()
 
 
-def dissolve_iterations(shape, n, gain=1.0, method="signed_distance", tilt=96.0,
-                        extraction="track"):
+def dissolve_iterations(
+    shape, n, gain=1.0, method="signed_distance", tilt=96.0, extraction="track"
+):
     ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), PARAMS)
     e = acid.tilt(PARAMS, tilt)
     depth = 0.005 * float(np.sqrt(polygon.area(shape) / np.pi).mean())

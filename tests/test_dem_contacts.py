@@ -23,11 +23,29 @@ def _raw_pair(shapes, pos, ang, trial, tau, warm=(-1, -1), kept=(-1, 0.0)):
     turns = polygon.turning(shape)
     wide = bool((turns > kernels.SHARP_TURN).any())
     return kernels.polygon_pair(
-        shape, enorm, _corners(turns), np.empty((14 + shape.shape[1], 8)), 0, 1,
-        pos[0, 0], pos[0, 1], c[0], s[0],
-        pos[1, 0], pos[1, 1], c[1], s[1], trial[0], trial[1], warm[0], warm[1], kept[0], kept[1],
-        tau, wide,
-    )  # fmt: skip
+        shape,
+        enorm,
+        _corners(turns),
+        np.empty((14 + shape.shape[1], 8)),
+        0,
+        1,
+        pos[0, 0],
+        pos[0, 1],
+        c[0],
+        s[0],
+        pos[1, 0],
+        pos[1, 1],
+        c[1],
+        s[1],
+        trial[0],
+        trial[1],
+        warm[0],
+        warm[1],
+        kept[0],
+        kept[1],
+        tau,
+        wide,
+    )
 
 
 def _pair(shapes, pos, ang, trial=None, tau=0.0, warm=(-1, -1)):
@@ -107,8 +125,12 @@ def test_square_corner_against_80gon_tracks_the_common_plane():
     overlap at every step in contact (with two candidate edges per grain the search stuck
     at a neighbouring 80-gon edge in 12 % of these steps, δ off by up to 4 µm)."""
     rng = np.random.default_rng(2)
-    shapes = np.concatenate([polygon.square(np.array([350e-6 * math.sqrt(2)]), 80, 0.0),
-                             polygon.disk(np.array([350e-6]), 80, 0.0)])  # fmt: skip
+    shapes = np.concatenate(
+        [
+            polygon.square(np.array([350e-6 * math.sqrt(2)]), 80, 0.0),
+            polygon.disk(np.array([350e-6]), 80, 0.0),
+        ]
+    )
     checked, worst = 0, 0.0
     for _ in range(15):
         th0, th1, phi = rng.uniform(0, 2 * np.pi, 3)
@@ -142,8 +164,10 @@ def test_contact_from_a_stale_normal_finds_the_exact_overlap(kinds):
     80-gon up to 10 µm of overlap, a one-step jump of their energy)."""
     rng = np.random.default_rng(11)
     r = 350e-6
-    make = {"square": lambda a: polygon.square(np.array([r * math.sqrt(2)]), 80, a),
-            "disk": lambda a: polygon.disk(np.array([r]), 80, a)}  # fmt: skip
+    make = {
+        "square": lambda a: polygon.square(np.array([r * math.sqrt(2)]), 80, a),
+        "disk": lambda a: polygon.disk(np.array([r]), 80, a),
+    }
     checked = apart = 0
     worst = 0.0
     for _ in range(400):
@@ -153,7 +177,11 @@ def test_contact_from_a_stale_normal_finds_the_exact_overlap(kinds):
         lo, hi = 0.0, 3 * r  # distance of first touch along e
         for _ in range(50):
             mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if _sat_overlap(shapes, np.array([[0, 0], mid * e]), ang) > 0 else (lo, mid)
+            lo, hi = (
+                (mid, hi)
+                if _sat_overlap(shapes, np.array([[0, 0], mid * e]), ang) > 0
+                else (lo, mid)
+            )
         pos = np.array([[0.0, 0.0], (hi + rng.uniform(-10e-6, 5e-6)) * e])
         off = phi + rng.uniform(-0.7, 0.7)
         delta = _pair(shapes, pos, ang, trial=np.array([math.cos(off), math.sin(off)]))[0]
@@ -277,8 +305,9 @@ def test_hertz_law_forms_agree_and_follow_from_the_energy():
 def test_hertz_normal_force_and_damping_closed_form():
     """F_n = 4/3 Y* √R* δ^{3/2} − c √(m* 2Y*√(R*δ)) v_n, clipped at zero."""
     ystar, rstar, mstar, delta, c = 3.8e10, 1.75e-4, 2e-7, 1e-6, 0.7
-    fn, ft, _, energy = kernels.contact_law(delta, rstar, mstar, ystar, 1e10, 0.0, 0.0, 0.0, 0.0,
-                                           0.0, 1e-8)  # fmt: skip
+    fn, ft, _, energy = kernels.contact_law(
+        delta, rstar, mstar, ystar, 1e10, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-8
+    )
     k = 4 / 3 * ystar * math.sqrt(rstar)
     assert fn == pytest.approx(k * delta**1.5, rel=1e-14)
     assert energy == pytest.approx(0.4 * k * delta**2.5, rel=1e-14)
@@ -303,6 +332,7 @@ def test_mindlin_tangential_increment_softening_and_coulomb_cap():
     half = -0.5 * mu * fns
     _, _, fs, _ = kernels.contact_law(delta, rstar, mstar, ystar, gstar, mu, 0.0, 0.0, vt, half, dt)
     assert fs - half == pytest.approx(-kt0 * 0.5 ** (1 / 3) * vt * dt, rel=1e-12)
-    _, ft, fs, _ = kernels.contact_law(delta, rstar, mstar, ystar, gstar, mu, 0.7, 0.0, 10.0,
-                                       half, dt)  # fmt: skip
+    _, ft, fs, _ = kernels.contact_law(
+        delta, rstar, mstar, ystar, gstar, mu, 0.7, 0.0, 10.0, half, dt
+    )
     assert ft == pytest.approx(-mu * fns, rel=1e-14) and fs == ft

@@ -29,15 +29,18 @@ def _square_and_disk(centre, n_vertices=4, angle=0.0, disk_first=False) -> Grain
     square = dem.polygons(polygon.square(L, n_vertices, angle)[None], SIGMA, np.array([1]))
     disk = dem.disks(np.array([centre]), np.array([R]), SIGMA, np.array([0]), n_vertices)
     parts = (disk, square) if disk_first else (square, disk)
-    fields = {f.name: np.concatenate([getattr(g, f.name) for g in parts])
-              for f in dataclasses.fields(Grains)}  # fmt: skip
+    fields = {
+        f.name: np.concatenate([getattr(g, f.name) for g in parts])
+        for f in dataclasses.fields(Grains)
+    }
     fields["ident"] = np.arange(2)
     return Grains(**fields)
 
 
 def _far_walls():
-    return dataclasses.replace(dem.oedometer(-1.0, 1.0, -1.0, 1.0, 0.0),
-                               force_controlled=np.zeros(4, bool))  # fmt: skip
+    return dataclasses.replace(
+        dem.oedometer(-1.0, 1.0, -1.0, 1.0, 0.0), force_controlled=np.zeros(4, bool)
+    )
 
 
 def _one_step(grains):
@@ -181,19 +184,26 @@ def test_a_mixed_sample_with_exact_undissolvable_disks_is_built_and_relaxes():
     from pfdem.cases import oedometer_acid
     from pfdem.state import UNDISSOLVABLE
 
-    config = resolution.resolve("oedometer_acid", "quick", [
-        "case_params.sample.grains=24", "case_params.sample.undissolvable_shape=disk",
-        "run.max_iterations=1",
-    ])  # fmt: skip
+    config = resolution.resolve(
+        "oedometer_acid",
+        "quick",
+        [
+            "case_params.sample.grains=24",
+            "case_params.sample.undissolvable_shape=disk",
+            "run.max_iterations=1",
+        ],
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)  # a relaxation not converged fails
         state = oedometer_acid.build(config)
     g = state.grains
     undissolvable = g.kind == UNDISSOLVABLE
     assert (g.tag == np.where(undissolvable, DISK, POLYGON)).all()
-    np.testing.assert_allclose(g.mass[undissolvable],
-                               g.density[undissolvable] * np.pi * g.radius[undissolvable] ** 2,
-                               rtol=1e-15)  # fmt: skip
+    np.testing.assert_allclose(
+        g.mass[undissolvable],
+        g.density[undissolvable] * np.pi * g.radius[undissolvable] ** 2,
+        rtol=1e-15,
+    )
     assert set(np.round(g.radius[undissolvable], 12)) <= set(config.case_params.sample.radii)
 
 
@@ -208,14 +218,18 @@ def test_a_given_disk_sample_keeps_its_undissolvable_grains_exact_disks():
     r = np.array([3e-4, 2.6e-4, 2.8e-4] * 4)
     x, y = np.meshgrid(np.arange(4) * 6.2e-4, np.arange(3) * 6.2e-4)
     kind = np.where(np.arange(12) % 3 == 0, DISSOLVABLE, UNDISSOLVABLE)
-    given = Given(kind=kind, position=np.stack([x.ravel(), y.ravel()], axis=1) + 3e-4,
-                         radius=r)  # fmt: skip
-    made = sample.from_grains(MAT, DEMParams(), np.random.default_rng(0),
-                              SampleParams(undissolvable_shape="disk"), given, n_vertices=40)  # fmt: skip
+    given = Given(kind=kind, position=np.stack([x.ravel(), y.ravel()], axis=1) + 3e-4, radius=r)
+    made = sample.from_grains(
+        MAT,
+        DEMParams(),
+        np.random.default_rng(0),
+        SampleParams(undissolvable_shape="disk"),
+        given,
+        n_vertices=40,
+    )
     g = made.grains
     assert (g.tag == np.where(kind == UNDISSOLVABLE, DISK, POLYGON)).all()
     u = kind == UNDISSOLVABLE
     np.testing.assert_array_equal(g.radius[u], r[u])
     np.testing.assert_allclose(g.mass[u], g.density[u] * np.pi * r[u] ** 2, rtol=1e-15)
     assert [s.converged for s in made.stages] == [True, True]
-

@@ -25,9 +25,13 @@ NO_WALLS = Walls(np.zeros((0, 2)), np.zeros(0), np.zeros(0, bool), np.zeros(0), 
 @pytest.fixture(scope="module")
 def disk_packing():
     """A loaded 60-disk oedometer sample (first equilibrium only)."""
-    return sample.generate(MAT, DEMParams(), np.random.default_rng(0),
-                           SampleParams(grains=60, dissolvable_fraction=0.15),
-                           discretise=False).stages[0]  # fmt: skip
+    return sample.generate(
+        MAT,
+        DEMParams(),
+        np.random.default_rng(0),
+        SampleParams(grains=60, dissolvable_fraction=0.15),
+        discretise=False,
+    ).stages[0]
 
 
 def _two(kind, gap, v, rng=None):
@@ -87,8 +91,9 @@ def _stack(kind, gravity):
     if kind == "disk":
         g = dem.disks(pos, np.array([R, R]), SIGMA, [0, 0])
     else:  # a face at the bottom and the top of both 80-gons
-        g = dem.polygons(polygon.disk(np.array([R, R]), 80, math.pi / 80) + pos[:, None], SIGMA,
-                         [0, 0])  # fmt: skip
+        g = dem.polygons(
+            polygon.disk(np.array([R, R]), 80, math.pi / 80) + pos[:, None], SIGMA, [0, 0]
+        )
     walls = dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0)
     walls = dataclasses.replace(walls, force_controlled=np.zeros(4, bool))
     params = DEMParams(gravity=(0.0, -gravity), restitution=0.5, kinetic_tolerance=1e-12)
@@ -130,8 +135,9 @@ def test_tilted_square_lands_flat_and_comes_to_rest(tilt):
     carries the weight m·g."""
     side = R * math.sqrt(math.pi)
     lift = 0.5 * side * (math.cos(tilt) + math.sin(tilt)) * 1.001
-    g = dem.polygons(polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA,
-                     [0])  # fmt: skip
+    g = dem.polygons(
+        polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA, [0]
+    )
     walls = dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0)
     walls = dataclasses.replace(walls, force_controlled=np.zeros(4, bool))
     params = DEMParams(gravity=(0.0, -1e4), restitution=0.5, kinetic_tolerance=1e-12)
@@ -151,10 +157,12 @@ def test_square_pressed_flat_on_a_wall_comes_to_rest():
     tilt, g_acc = 0.01, 3e8
     side = R * math.sqrt(math.pi)
     lift = 0.5 * side * (math.cos(tilt) + math.sin(tilt)) * 1.001
-    g = dem.polygons(polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA,
-                     [0])  # fmt: skip
-    walls = dataclasses.replace(dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0),
-                                force_controlled=np.zeros(4, bool))  # fmt: skip
+    g = dem.polygons(
+        polygon.square(np.array([side]), 80, tilt) + np.array([[0.0, lift]]), SIGMA, [0]
+    )
+    walls = dataclasses.replace(
+        dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0), force_controlled=np.zeros(4, bool)
+    )
     motion = {}
     for smoothing in (DEMParams().overlap_smoothing, 0.0):
         params = DEMParams(gravity=(0.0, -g_acc), overlap_smoothing=smoothing)
@@ -177,10 +185,12 @@ def test_sliding_on_a_frictional_wall_decelerates_at_mu_g():
     ygw = effective_moduli(MAT)[2]
     grains = dem.disks(np.array([[0.0, R]]), np.array([R]), SIGMA, [0])
     delta = (grains.mass[0] * g_acc / (4 / 3 * ygw * math.sqrt(R))) ** (2 / 3)
-    grains = dataclasses.replace(grains, position=np.array([[0.0, R - delta]]),
-                                 velocity=np.array([[v0, 0.0]]))  # fmt: skip
-    walls = dataclasses.replace(dem.oedometer(-1.0, 1.0, 0.0, 1.0, 0.0),
-                                force_controlled=np.zeros(4, bool))  # fmt: skip
+    grains = dataclasses.replace(
+        grains, position=np.array([[0.0, R - delta]]), velocity=np.array([[v0, 0.0]])
+    )
+    walls = dataclasses.replace(
+        dem.oedometer(-1.0, 1.0, 0.0, 1.0, 0.0), force_controlled=np.zeros(4, bool)
+    )
     n = 4000
     s = dem.run(grains, walls, Contacts.empty(), MAT, params, n)
     decel = (v0 - s.grains.velocity[0, 0]) / (n * s.dt)
@@ -235,8 +245,9 @@ def test_a_deep_overlap_carried_by_a_contact_is_not_an_input_error():
     """The same 0.5 R overlap in the incoming contact list (the DEM's own state, e.g. a small
     dissolving grain in a force chain) is accepted and pushed apart."""
     g = _two("disk", -0.5 * R, 0.0)
-    made = dem.run(g, NO_WALLS, Contacts.empty(), MAT, dataclasses.replace(DEMParams(),
-                   overlap_limit=1.0), 1)  # fmt: skip
+    made = dem.run(
+        g, NO_WALLS, Contacts.empty(), MAT, dataclasses.replace(DEMParams(), overlap_limit=1.0), 1
+    )
     assert made.contacts.overlap[0] == pytest.approx(0.5 * R, rel=1e-2)
     after = dem.run(made.grains, NO_WALLS, made.contacts, MAT, DEMParams(), 3)
     assert after.contacts.overlap[0] < made.contacts.overlap[0]
@@ -249,7 +260,9 @@ def test_time_step_above_critical_is_an_error():
     g = _two("disk", 1e-6, 0.0)
     crit = dem.critical_time_step(g, MAT)
     nu, gmod = MAT.poisson_ratio, MAT.young_modulus / (2 * (1 + MAT.poisson_ratio))
-    assert crit == pytest.approx(math.pi * R / (0.1631 * nu + 0.8766) * math.sqrt(MAT.density / gmod))
+    assert crit == pytest.approx(
+        math.pi * R / (0.1631 * nu + 0.8766) * math.sqrt(MAT.density / gmod)
+    )
     with pytest.raises(dem.DEMError, match="Δt_crit"):
         dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1, dt=1.01 * crit)
 
@@ -257,8 +270,10 @@ def test_time_step_above_critical_is_an_error():
 def test_state_that_stops_being_finite_is_an_error_naming_grain_and_step():
     """Grain 1 thrown into a wall at 1e300 m/s: its wall force overflows at step 2 → DEMError
     naming grain 1 and step 2; a NaN in the input is named before any step."""
-    walls = dataclasses.replace(dem.oedometer(-2 * R, 3 * R + 1.001e-3, -2 * R, 2 * R, 0.0),
-                                force_controlled=np.zeros(4, bool))  # fmt: skip
+    walls = dataclasses.replace(
+        dem.oedometer(-2 * R, 3 * R + 1.001e-3, -2 * R, 2 * R, 0.0),
+        force_controlled=np.zeros(4, bool),
+    )
     g = dataclasses.replace(_two("disk", 1e-3, 0.0), velocity=np.array([[0.0, 0.0], [1e300, 0.0]]))
     with pytest.raises(dem.DEMError, match=r"grain 1 .* at step 2 "):
         dem.run(g, walls, Contacts.empty(), MAT, DEMParams(), 5)
@@ -296,7 +311,9 @@ def test_pair_limit_is_the_packing_bound_of_the_size_ratio():
     assert engine.pair_limit(_ring(8, 3.0), 0.1 * R) == 7
     outline = polygon.square(np.full(40, 2 * R), 4, np.zeros(40)) + g.position[:, None]
     square = dem.polygons(outline, SIGMA, np.zeros(40, int))
-    assert engine.pair_limit(square, 0.0) == int(2 * np.pi * (3 * np.sqrt(2) * R) ** 2 / (2 * R) ** 2)
+    assert engine.pair_limit(square, 0.0) == int(
+        2 * np.pi * (3 * np.sqrt(2) * R) ** 2 / (2 * R) ** 2
+    )
 
 
 def test_grains_piled_by_one_step_are_an_error_naming_grain_and_step():
@@ -308,8 +325,11 @@ def test_grains_piled_by_one_step_are_an_error_naming_grain_and_step():
     params = DEMParams(gravity=(0.0, 0.0))
     dt = dem.time_step(g, MAT, params)[0]
     g = dataclasses.replace(g, velocity=-0.99 * g.position / dt)
-    with pytest.raises(dem.DEMError, match=r"^grain 0 has 39 neighbours at step 2 of the "
-                       r"stage, more than the 19 a packing .* load is too large") as err:  # fmt: skip
+    with pytest.raises(
+        dem.DEMError,
+        match=r"^grain 0 has 39 neighbours at step 2 of the "
+        r"stage, more than the 19 a packing .* load is too large",
+    ) as err:
         dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, 5)
     assert "\n" not in str(err.value)
 

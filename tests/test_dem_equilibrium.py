@@ -27,9 +27,13 @@ SIGMA = 4 / 3 * MAT.density * R
 @pytest.fixture(scope="module")
 def relaxed():
     """A 60-disk sample loaded frictionless, then relaxed with friction (μ = 0.5)."""
-    made = sample.generate(MAT, DEMParams(), np.random.default_rng(3),
-                           SampleParams(grains=60, dissolvable_fraction=0.15),
-                           discretise=False)  # fmt: skip
+    made = sample.generate(
+        MAT,
+        DEMParams(),
+        np.random.default_rng(3),
+        SampleParams(grains=60, dissolvable_fraction=0.15),
+        discretise=False,
+    )
     return dem.relax(made.grains, made.walls, made.contacts, MAT, DEMParams())
 
 
@@ -118,8 +122,9 @@ def test_square_with_a_bulged_face_pressed_on_a_wall_comes_to_rest():
     lift = -outline[:, 1].min() * 1.0005
     g = dem.polygons(outline[None] + np.array([[[0.0, lift]]]), SIGMA, [0])
     assert (polygon.turning(g.shape) > 1e-6).all()  # corners everywhere, convex
-    walls = dataclasses.replace(dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0),
-                                force_controlled=np.zeros(4, bool))  # fmt: skip
+    walls = dataclasses.replace(
+        dem.oedometer(-2 * R, 2 * R, 0.0, 10 * R, 0.0), force_controlled=np.zeros(4, bool)
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         s = dem.run(g, walls, Contacts.empty(), MAT, DEMParams(gravity=(0.0, -g_acc)), 30000)
@@ -146,10 +151,22 @@ def test_one_and_two_threads_give_the_same_state_bit_for_bit(monkeypatch, undiss
             s = dem.run(made.grains, made.walls, made.contacts, MAT, DEMParams(), 600)
         finally:
             numba.set_num_threads(before)
-        states.append(b"".join(np.ascontiguousarray(a).tobytes() for a in (
-            s.grains.position, s.grains.angle, s.grains.velocity, s.grains.spin,
-            s.walls.offset, s.contacts.fn, s.contacts.tangential, s.trace.elastic,
-            s.trace.unbalanced)))  # fmt: skip
+        states.append(
+            b"".join(
+                np.ascontiguousarray(a).tobytes()
+                for a in (
+                    s.grains.position,
+                    s.grains.angle,
+                    s.grains.velocity,
+                    s.grains.spin,
+                    s.walls.offset,
+                    s.contacts.fn,
+                    s.contacts.tangential,
+                    s.trace.elastic,
+                    s.trace.unbalanced,
+                )
+            )
+        )
     assert states[0] == states[1]
 
 
@@ -157,8 +174,7 @@ def test_blocked_rotation_keeps_every_angle_over_a_relaxation():
     """dem.rotation 'blocked': a square sample relaxed with friction keeps every angle to the
     last bit and every spin at zero (the torques are ignored), and still reaches equilibrium;
     with 'free' the same relaxation turns the grains."""
-    made = sample.generate(MAT, DEMParams(), np.random.default_rng(4), SQUARES_40,
-                           n_vertices=40)  # fmt: skip
+    made = sample.generate(MAT, DEMParams(), np.random.default_rng(4), SQUARES_40, n_vertices=40)
     spun = dataclasses.replace(made.grains, spin=np.full(made.grains.count, 50.0))
     args = (spun, made.walls, made.contacts, MAT)
     blocked = dem.relax(*args, DEMParams(rotation="blocked"))
@@ -169,13 +185,17 @@ def test_blocked_rotation_keeps_every_angle_over_a_relaxation():
     assert np.abs(free.grains.angle - made.grains.angle).max() > 1e-6
 
 
-def test_a_long_stage_logs_its_progress_and_ends_where_it_would_have(relaxed, monkeypatch,
-                                                                      caplog):
+def test_a_long_stage_logs_its_progress_and_ends_where_it_would_have(relaxed, monkeypatch, caplog):
     """With the interval at 0 s every chunk after the first logs its steps, k0 and the
     criteria not yet met; the stage ends in the same state bit for bit."""
     jolt = np.random.default_rng(0).normal(0.0, 50.0, relaxed.grains.velocity.shape)
-    args = (dataclasses.replace(relaxed.grains, velocity=jolt), relaxed.walls, relaxed.contacts,
-            MAT, DEMParams())  # fmt: skip
+    args = (
+        dataclasses.replace(relaxed.grains, velocity=jolt),
+        relaxed.walls,
+        relaxed.contacts,
+        MAT,
+        DEMParams(),
+    )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         quiet = dem.relax(*args, max_steps=200)

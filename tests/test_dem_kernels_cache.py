@@ -28,8 +28,12 @@ def test_a_cache_filled_under_another_stamp_loses_the_kernels(tmp_path):
     """Every cached function of a kernel module goes, the other files stay; under the same
     stamp nothing goes."""
     kept = ["other.f-1.py311.nbi", "law.cpython-311.pyc"]
-    stale = ["law.contact_law-40.py311.nbi", "law.contact_law-40.py311.1.nbc",
-             "step.advance-120.py311.nbi", "step.advance-120.py311.2.nbc"]  # fmt: skip
+    stale = [
+        "law.contact_law-40.py311.nbi",
+        "law.contact_law-40.py311.1.nbc",
+        "step.advance-120.py311.nbi",
+        "step.advance-120.py311.2.nbc",
+    ]
     for name in kept + stale:
         (tmp_path / name).write_bytes(b"")
     (tmp_path / jit.STAMP).write_text("0" * 16)
@@ -52,8 +56,9 @@ def test_importing_the_kernels_refreshes_the_folder_numba_caches_them_in(tmp_pat
     script = "from pfdem.dem import kernels; print(*kernels.cache_folders(), sep='\\n')"
 
     def folders():
-        done = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True,
-                              text=True, check=True)  # fmt: skip
+        done = subprocess.run(
+            [sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True
+        )
         return [Path(line) for line in done.stdout.splitlines()]
 
     (folder,) = folders()

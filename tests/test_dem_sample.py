@@ -45,9 +45,13 @@ def test_default_square_sides_give_the_papers_count_and_mean():
 
 @pytest.fixture(scope="module")
 def packed():
-    return sample.generate(MAT, DEMParams(), np.random.default_rng(11),
-                           SampleParams(grains=120, dissolvable_fraction=0.15),
-                           discretise=False)  # fmt: skip
+    return sample.generate(
+        MAT,
+        DEMParams(),
+        np.random.default_rng(11),
+        SampleParams(grains=120, dissolvable_fraction=0.15),
+        discretise=False,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -58,8 +62,9 @@ def preparations():
         out[preparation] = []
         for seed in range(4):
             made = SampleParams(dissolvable_fraction=0.15, preparation=preparation)
-            s = sample.generate(MAT, DEMParams(), np.random.default_rng(seed), made,
-                                discretise=False)  # fmt: skip
+            s = sample.generate(
+                MAT, DEMParams(), np.random.default_rng(seed), made, discretise=False
+            )
             assert s.converged
             out[preparation].append(dem.measure(s.grains, s.walls, s.contacts).k0)
     return out
@@ -97,9 +102,15 @@ def test_overlap_free_compacity_counts_a_lens_once():
     r, delta = 1.0, 0.3
     grains = dem.disks(np.array([[2.0, 2.0], [4.0 - delta, 2.0]]), np.array([r, r]), 1.0, [0, 1])
     walls = dem.oedometer(0.0, 10.0, 0.0, 5.0, 0.0)
-    contacts = Contacts(np.array([0]), np.array([1]), np.array([[1.0, 0.0]]),
-                        np.array([[3.0 - delta / 2, 2.0]]), np.array([delta]), np.zeros(1),
-                        np.ones(1))  # fmt: skip
+    contacts = Contacts(
+        np.array([0]),
+        np.array([1]),
+        np.array([[1.0, 0.0]]),
+        np.array([[3.0 - delta / 2, 2.0]]),
+        np.array([delta]),
+        np.zeros(1),
+        np.ones(1),
+    )
     m = dem.measure(grains, walls, contacts)
     d = 2 * r - delta
     lens = 2 * r**2 * np.arccos(d / (2 * r)) - 0.5 * d * np.sqrt(4 * r**2 - d**2)
@@ -118,9 +129,14 @@ def _hash(s: sample.Sample) -> str:
 
 def test_same_seed_same_sample_hash():
     """Generation (disks → squares/80-gons, two loadings) is a function of the seed only."""
-    made = SampleParams(grains=30, dissolvable_fraction=0.15, dissolvable_shape="square",
-                        square_sides=(504e-6, 462e-6), dissolvable_fractions=(0.5, 0.5),
-                        loading_steps=30000)  # fmt: skip
+    made = SampleParams(
+        grains=30,
+        dissolvable_fraction=0.15,
+        dissolvable_shape="square",
+        square_sides=(504e-6, 462e-6),
+        dissolvable_fractions=(0.5, 0.5),
+        loading_steps=30000,
+    )
     params = DEMParams()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a capped loading is flagged, not an error
@@ -139,8 +155,9 @@ def test_square_sample_reaches_both_equilibria(seed):
     square pressed flat rocked at the stability limit, see test_dem_engine)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        made = SampleParams(grains=80, dissolvable_fraction=0.15, dissolvable_shape="square",
-                            loading_steps=200_000)  # fmt: skip
+        made = SampleParams(
+            grains=80, dissolvable_fraction=0.15, dissolvable_shape="square", loading_steps=200_000
+        )
         s = sample.generate(MAT, DEMParams(), np.random.default_rng(seed), made)
     assert all(stage.converged for stage in s.stages)
     assert s.stages[1].steps < 50_000
@@ -159,7 +176,8 @@ def test_polygon_grain_mass_inertia_and_world_outline():
     np.testing.assert_allclose(g.position[0], [1e-3, 2e-3], atol=1e-15)
     g2 = dataclasses.replace(g, angle=np.array([0.7]))
     np.testing.assert_allclose(
-        dem.world_vertices(g2)[0] - g.position[0], polygon.rotate(outline[0] - g.position[0], 0.7),
+        dem.world_vertices(g2)[0] - g.position[0],
+        polygon.rotate(outline[0] - g.position[0], 0.7),
         atol=1e-15,
     )
 

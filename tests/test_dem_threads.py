@@ -43,8 +43,9 @@ def test_the_order_holds_when_numba_is_imported_before_pfdem():
         print(numba.threading_layer(), " ".join(numba.config.THREADING_LAYER_PRIORITY))
     """)
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_THREADING")}
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          env=env, check=True)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, check=True
+    )
     layer, order = done.stdout.split(maxsplit=1)
     assert layer in ("omp", "workqueue")
     assert order.split() == ["omp", "workqueue", "tbb"]

@@ -146,14 +146,19 @@ def test_checkpoint_reads_only_the_members_its_state_names(tmp_path, monkeypatch
 
     path = tmp_path / "c.npz"
     checkpoint.save(path, S(np.arange(3.0), 4), config="x")
-    with zipfile.ZipFile(path, "a", compression=zipfile.ZIP_DEFLATED) as z, \
-            z.open("extra.npy", "w", force_zip64=True) as member:
+    with (
+        zipfile.ZipFile(path, "a", compression=zipfile.ZIP_DEFLATED) as z,
+        z.open("extra.npy", "w", force_zip64=True) as member,
+    ):
         np.lib.format.write_array(member, np.zeros(50_000_000))
     assert path.stat().st_size < 2_000_000
     read = []
     getitem = np.lib.npyio.NpzFile.__getitem__
-    monkeypatch.setattr(np.lib.npyio.NpzFile, "__getitem__",
-                        lambda self, key: read.append(key) or getitem(self, key))
+    monkeypatch.setattr(
+        np.lib.npyio.NpzFile,
+        "__getitem__",
+        lambda self, key: read.append(key) or getitem(self, key),
+    )
     state, meta = checkpoint.load(path, S)
     assert state.n == 4 and state.a.tolist() == [0.0, 1.0, 2.0] and meta["config"] == "x"
     assert sorted(set(read)) == ["meta.config", "state.a", "state.n"]
@@ -172,35 +177,64 @@ class Packing:
 def _packing() -> Packing:
     pos = np.stack([np.arange(5) * 3e-3, np.zeros(5)], axis=1)
     grains = disks(pos, np.full(5, 1e-3), 1.0, np.array([0, 1, 0, 1, 0]), n_vertices=8)
-    contacts = Contacts(np.array([0, 1]), np.array([1, -1]), np.ones((2, 2)), np.zeros((2, 2)),
-                        np.ones(2), np.zeros(2), np.ones(2))  # fmt: skip
+    contacts = Contacts(
+        np.array([0, 1]),
+        np.array([1, -1]),
+        np.ones((2, 2)),
+        np.zeros((2, 2)),
+        np.ones(2),
+        np.zeros(2),
+        np.ones(2),
+    )
     return Packing(3, grains, contacts)
 
 
 BAD_MEMBERS = [
-    ("state.grains.position", np.zeros((5, 3)),
-     "member 'state.grains.position' has shape (5, 3), expected (5, 2) = (G, 2)"),
-    ("state.grains.position", np.zeros(10),
-     "member 'state.grains.position' has shape (10,), expected (5, 2) = (G, 2)"),
-    ("state.grains.mass", np.ones(4),
-     "member 'state.grains.mass' has shape (4,), expected (5,) = (G,): G = 5 in the other "
-     "members of 'state.grains'"),
-    ("state.contacts.j", np.array([1, -1, 2]),
-     "member 'state.contacts.j' has shape (3,), expected (2,) = (C,): C = 2 in the other "
-     "members of 'state.contacts'"),
-    ("state.grains.kind", np.array([0.0, 1.0, 0.0, 1.0, 0.0]),
-     "member 'state.grains.kind' has shape (5,) of float64, expected (G,) of int"),
-    ("state.grains.position", np.array([["a", "b"]] * 5),
-     "member 'state.grains.position' has shape (5, 2) of <U1, expected (G, 2) of real"),
-    ("state.iteration", np.array([3, 4]),
-     "member 'state.iteration' has shape (2,) of int64, expected one int"),
+    (
+        "state.grains.position",
+        np.zeros((5, 3)),
+        "member 'state.grains.position' has shape (5, 3), expected (5, 2) = (G, 2)",
+    ),
+    (
+        "state.grains.position",
+        np.zeros(10),
+        "member 'state.grains.position' has shape (10,), expected (5, 2) = (G, 2)",
+    ),
+    (
+        "state.grains.mass",
+        np.ones(4),
+        "member 'state.grains.mass' has shape (4,), expected (5,) = (G,): G = 5 in the other "
+        "members of 'state.grains'",
+    ),
+    (
+        "state.contacts.j",
+        np.array([1, -1, 2]),
+        "member 'state.contacts.j' has shape (3,), expected (2,) = (C,): C = 2 in the other "
+        "members of 'state.contacts'",
+    ),
+    (
+        "state.grains.kind",
+        np.array([0.0, 1.0, 0.0, 1.0, 0.0]),
+        "member 'state.grains.kind' has shape (5,) of float64, expected (G,) of int",
+    ),
+    (
+        "state.grains.position",
+        np.array([["a", "b"]] * 5),
+        "member 'state.grains.position' has shape (5, 2) of <U1, expected (G, 2) of real",
+    ),
+    (
+        "state.iteration",
+        np.array([3, 4]),
+        "member 'state.iteration' has shape (2,) of int64, expected one int",
+    ),
     ("state.iteration", np.array(3.5), "member 'state.iteration' has shape () of float64"),
-]  # fmt: skip
+]
 
 
 @pytest.mark.parametrize("key, value, message", BAD_MEMBERS)
-def test_checkpoint_member_of_another_shape_or_kind_is_a_one_line_error(tmp_path, key, value,
-                                                                       message):
+def test_checkpoint_member_of_another_shape_or_kind_is_a_one_line_error(
+    tmp_path, key, value, message
+):
     """Shapes and kinds from the fields' comments ((G, 2) m, (G,) int ...): a member of
     another number of dimensions, another fixed size, another length than the other members
     of its dataclass, or another kind is named with what it has and what was expected."""

@@ -21,11 +21,16 @@ def _held_open(path: Path, seconds: float, mode: str = "r") -> subprocess.Popen:
     """A process that holds ``path`` open (to read, or ``mode`` "a" to append) for ``seconds``
     (returned once it is open)."""
     reader = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time, netCDF4\n"
-         f"with netCDF4.Dataset({str(path)!r}, {mode!r}):\n    print('open', flush=True)\n"
-         f"    time.sleep({seconds})"],
-        stdout=subprocess.PIPE, text=True,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-c",
+            "import sys, time, netCDF4\n"
+            f"with netCDF4.Dataset({str(path)!r}, {mode!r}):\n    print('open', flush=True)\n"
+            f"    time.sleep({seconds})",
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
+    )
     assert reader.stdout.readline() == "open\n"
     return reader
 
@@ -70,8 +75,9 @@ def test_a_short_append_soak_has_no_failed_append():
     2 readers (pfdem info, gather) on them at the same time."""
     done = subprocess.run(
         [sys.executable, str(ROOT / "benchmarks/append_soak.py"), "--runs", "10", "--records", "6"],
-        capture_output=True, text=True,
-    )  # fmt: skip
+        capture_output=True,
+        text=True,
+    )
     figures = {f["name"]: f["value"] for f in map(json.loads, done.stdout.splitlines())}
     assert done.returncode == 0, done.stdout + done.stderr
     assert figures["appends"] == 2 * 10 * (5 + 1) and figures["runs failed in an append"] == 0

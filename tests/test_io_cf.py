@@ -12,8 +12,12 @@ from analysis.gather import gather
 from pfdem import cli, resolution
 from pfdem.io import netcdf
 
-COLUMNS = {"seed": "run.seed", "grains": "case_params.sample.grains",
-           "preparation": "case_params.sample.preparation", "dissolve": "case_params.dissolve"}
+COLUMNS = {
+    "seed": "run.seed",
+    "grains": "case_params.sample.grains",
+    "preparation": "case_params.sample.preparation",
+    "dissolve": "case_params.dissolve",
+}
 
 
 @pytest.fixture(scope="module")
@@ -23,12 +27,18 @@ def runs(tmp_path_factory):
     paths = []
     for seed in range(3):
         config = folder / f"c{seed}.yaml"
-        text = cli.cfg.dumps(resolution.resolve("disk_dissolution", None, [*TINY, f"run.seed={seed}"]))
+        text = cli.cfg.dumps(
+            resolution.resolve("disk_dissolution", None, [*TINY, f"run.seed={seed}"])
+        )
         config.write_text(text)
         paths.append(folder / f"r{seed}.nc")
         assert cli.main(["run", str(config), "-o", str(paths[-1]), "-q"]) == 0
-    sheet = {"seed": [0, 1, 2], "grains": [12] * 3, "preparation": ["frictionless"] * 3,
-             "dissolve": [True] * 3}  # a number, a text and a switch column
+    sheet = {
+        "seed": [0, 1, 2],
+        "grains": [12] * 3,
+        "preparation": ["frictionless"] * 3,
+        "dissolve": [True] * 3,
+    }  # a number, a text and a switch column
     gathered = gather(paths, sheet, COLUMNS)
     gathered.to_netcdf(folder / "gathered.nc")
     return paths, folder / "gathered.nc"
@@ -40,9 +50,15 @@ def fields_run(tmp_path_factory):
     folder = tmp_path_factory.mktemp("fields")
     config = folder / "c.yaml"
     config.write_text(
-        pfdem("defaults", "pressure_solution_two_grains", "--profile", "quick",
-              "--set", "run.max_iterations=1").stdout
-    )  # fmt: skip
+        pfdem(
+            "defaults",
+            "pressure_solution_two_grains",
+            "--profile",
+            "quick",
+            "--set",
+            "run.max_iterations=1",
+        ).stdout
+    )
     pfdem("run", str(config), "-o", str(folder / "r.nc"), "-q")
     return folder / "r.nc"
 
@@ -57,17 +73,23 @@ def test_cf_checker_finds_no_error_warning_or_information(runs, fields_run):
         from cfchecker import cfchecks
     except (ImportError, OSError):  # not installed, or without its UDUNITS-2 library
         pytest.skip("cfchecker is not installed")
-    names, areas, regions = (CF_TABLES / f"standard_{t}_table.xml" for t in ("name", "area", "region"))
+    names, areas, regions = (
+        CF_TABLES / f"standard_{t}_table.xml" for t in ("name", "area", "region")
+    )
     paths, gathered = runs
     for path in (paths[0], fields_run, gathered):
         checker = cfchecks.CFChecker(
-            cfStandardNamesXML=str(names), cfAreaTypesXML=str(areas),
-            cfRegionNamesXML=str(regions), silent=True,
-        )  # fmt: skip
+            cfStandardNamesXML=str(names),
+            cfAreaTypesXML=str(areas),
+            cfRegionNamesXML=str(regions),
+            silent=True,
+        )
         checker.checker(str(path))
         counts = checker.get_total_counts()
         assert counts["FATAL"] == counts["ERROR"] == counts["WARN"] == counts["INFO"] == 0, (
-            path, counts)
+            path,
+            counts,
+        )
 
 
 def test_run_file_is_cf_tidy_and_carries_its_parameters(runs):
@@ -86,7 +108,8 @@ def test_run_file_is_cf_tidy_and_carries_its_parameters(runs):
     assert grains.values == 12 and grains.attrs["units"] == "1"
     resolved = resolution.resolve("disk_dissolution", None, [*TINY, "run.seed=0"])
     assert netcdf.parameter(run, "dem_friction_grain_grain").values == (
-        resolved.dem.friction_grain_grain)
+        resolved.dem.friction_grain_grain
+    )
     assert "units" not in netcdf.parameter(run, "case_params_sample_preparation").attrs
     assert "snapshot_iteration" in run["vertices"].coords
     units = [v for k, v in run["parameters"].attrs.items() if k.endswith("_units")]

@@ -24,9 +24,12 @@ def written(tmp_path):
     """A run file of three grains (grain 1 removed in snapshot 1), two contacts, a box and
     fields in snapshot 0 only."""
     path = netcdf.create(
-        tmp_path / "r.nc", case="disk_dissolution", config_yaml="case: disk_dissolution\n",
-        seed=0, static={"kind": np.array([0, 1, 1]), "initial_radius": np.full(3, 1e-4)},
-    )  # fmt: skip
+        tmp_path / "r.nc",
+        case="disk_dissolution",
+        config_yaml="case: disk_dissolution\n",
+        seed=0,
+        static={"kind": np.array([0, 1, 1]), "initial_radius": np.full(3, 1e-4)},
+    )
     rng = np.random.default_rng(3)
     square = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * 1e-4
     position = rng.random((3, 2)) * 1e-3

@@ -43,8 +43,10 @@ def test_every_readme_block_is_run_or_named_slow():
 def test_the_short_readme_blocks_run(tmp_path):
     (tmp_path / "tests").mkdir()
     (tmp_path / "tests" / "data").symlink_to(ROOT / "tests" / "data")
-    prelude = (f'pfdem() {{ {sys.executable!r} -m pfdem "$@"; }}\n'
-               f'python() {{ {sys.executable!r} "$@"; }}\nset -e\n')  # fmt: skip
+    prelude = (
+        f'pfdem() {{ {sys.executable!r} -m pfdem "$@"; }}\n'
+        f'python() {{ {sys.executable!r} "$@"; }}\nset -e\n'
+    )
     ran = 0
     for language, body in blocks():
         if any(body.lstrip().startswith(start) for start in SLOW):
@@ -58,9 +60,9 @@ def test_the_short_readme_blocks_run(tmp_path):
         done = subprocess.run(command, cwd=tmp_path, capture_output=True, text=True, timeout=120)
         assert done.returncode == 0, (body, done.stdout[-2000:], done.stderr[-2000:])
         if body.lstrip().startswith("cfchecks"):
-            assert re.search(r"ERRORS detected: 0\nWARNINGS given: 0\nINFORMATION messages: 0",
-                             done.stdout), done.stdout[-2000:]  # fmt: skip
+            assert re.search(
+                r"ERRORS detected: 0\nWARNINGS given: 0\nINFORMATION messages: 0", done.stdout
+            ), done.stdout[-2000:]
         ran += 1
     assert ran >= 4
     assert (tmp_path / "runs" / "acid.nc").is_file() and (tmp_path / "k0.png").is_file()
-

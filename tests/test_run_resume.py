@@ -23,10 +23,16 @@ def test_resume_mode_starts_resumes_and_refuses_another_config(tmp_path, tiny_co
     assert other.read_text() != tiny_config.read_text()
     done = pfdem("run", str(other), "-o", str(run), "--resume", check=False)
     assert done.returncode == 2
-    assert done.stderr == (f"pfdem: error: {run} holds a run of another config; remove it or "
-                           "use --force to replace it\n")  # fmt: skip
-    assert pfdem("run", str(tiny_config), "-o", str(run), "--resume", "--force",
-                 check=False).returncode == 2  # fmt: skip
+    assert done.stderr == (
+        f"pfdem: error: {run} holds a run of another config; remove it or "
+        "use --force to replace it\n"
+    )
+    assert (
+        pfdem(
+            "run", str(tiny_config), "-o", str(run), "--resume", "--force", check=False
+        ).returncode
+        == 2
+    )
 
 
 def test_sigterm_checkpoints_the_run_and_resume_mode_continues_it(tmp_path, tiny_config):
@@ -34,7 +40,9 @@ def test_sigterm_checkpoints_the_run_and_resume_mode_continues_it(tmp_path, tiny
     iteration, checkpoints it and exits with 143; 'pfdem run --resume' continues from there
     to the records of an uninterrupted run."""
     config = tmp_path / "sparse.yaml"
-    config.write_text(tiny_config.read_text().replace("checkpoint_every: 1", "checkpoint_every: 1000"))
+    config.write_text(
+        tiny_config.read_text().replace("checkpoint_every: 1", "checkpoint_every: 1000")
+    )
     assert config.read_text() != tiny_config.read_text()
     whole, stopped = tmp_path / "whole.nc", tmp_path / "stopped.nc"
     pfdem("run", str(config), "-o", str(whole), "-q")

@@ -71,7 +71,9 @@ def test_min_enclosing_circle_matches_brute_force():
                 best = min(best, rr)
         for i, j, k in itertools.combinations(range(len(poly)), 3):
             m = 2 * np.array([poly[j] - poly[i], poly[k] - poly[i]])
-            rhs = np.array([(poly[j] ** 2 - poly[i] ** 2).sum(), (poly[k] ** 2 - poly[i] ** 2).sum()])
+            rhs = np.array(
+                [(poly[j] ** 2 - poly[i] ** 2).sum(), (poly[k] ** 2 - poly[i] ** 2).sum()]
+            )
             cc = np.linalg.solve(m, rhs)
             rr = np.linalg.norm(poly[i] - cc)
             if (np.linalg.norm(poly - cc, axis=1) <= rr * (1 + 1e-12)).all():

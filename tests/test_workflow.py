@@ -48,12 +48,15 @@ def _expected_jobs(profile_file: str) -> dict[str, int]:
         spec = yaml.safe_load((ROOT / "campaigns" / name / "campaign.yaml").read_text())
         rows = (ROOT / "campaigns" / name / "runs.tsv").read_text().splitlines()[1:]
         count = {
-            "run_sheet": 1, "gather": 1, "figure": len(spec.get("figures", [])),
+            "run_sheet": 1,
+            "gather": 1,
+            "figure": len(spec.get("figures", [])),
             "resolve_config": sum(r.split("\t")[0] == chosen["profile"] for r in rows),
-            "summary": int("summary" in spec), "andrade": int("andrade" in spec),
+            "summary": int("summary" in spec),
+            "andrade": int("andrade" in spec),
             "configuration": int(bool(spec.get("pictures"))),
             "movie": int(bool(spec.get("pictures"))),
-        }  # fmt: skip
+        }
         count["simulate"] = count["resolve_config"]
         for rule, n in count.items():
             jobs[rule] = jobs.get(rule, 0) + n
@@ -76,10 +79,22 @@ def test_smoke_campaign_runs_every_rule(tmp_path):
     """A real run of the smoke campaign writes the gathered dataset, figures, summary and
     report; into the results folder given with --config, which the report follows too."""
     work = tmp_path / "repo"
-    shutil.copytree(ROOT, work, ignore=shutil.ignore_patterns(".git", ".venv", "results", "logs",
-                                                              ".snakemake", "__pycache__"))
-    done = snakemake("--cores", "2", "--configfile", "campaigns/smoke.yaml",
-                     "--config", "results=elsewhere", cwd=work)  # fmt: skip
+    shutil.copytree(
+        ROOT,
+        work,
+        ignore=shutil.ignore_patterns(
+            ".git", ".venv", "results", "logs", ".snakemake", "__pycache__"
+        ),
+    )
+    done = snakemake(
+        "--cores",
+        "2",
+        "--configfile",
+        "campaigns/smoke.yaml",
+        "--config",
+        "results=elsewhere",
+        cwd=work,
+    )
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     results = work / "elsewhere" / "smoke"
     assert not (work / "results").exists()
@@ -90,8 +105,9 @@ def test_smoke_campaign_runs_every_rule(tmp_path):
         spec = yaml.safe_load((ROOT / "campaigns" / name / "campaign.yaml").read_text())
         drawn = sorted(p.name for p in (work / "elsewhere" / name / "figures").glob("*.png"))
         assert drawn == sorted(f"{f['name']}.png" for f in spec["figures"]), name
-        assert all((work / "elsewhere" / name / "figures" / f).stat().st_size > 10_000
-                   for f in drawn)  # fmt: skip
+        assert all(
+            (work / "elsewhere" / name / "figures" / f).stat().st_size > 10_000 for f in drawn
+        )
     assert (results / "pictures/configuration.png").exists()
     summary = json.loads((results / "summary.json").read_text())
     assert summary["values"] == [12, 16] and summary["conclusion"]
@@ -104,8 +120,13 @@ def _small_campaign(tmp_path, rows=None, profile=None, **sets) -> Path:
     optionally fewer ``rows`` of its sheet and other ``profile`` resources: the only campaign
     of the command :data:`CAMPAIGN` runs there."""
     work = tmp_path / "repo"
-    shutil.copytree(ROOT, work, ignore=shutil.ignore_patterns(".git", ".venv", "results", "logs",
-                                                              ".snakemake", "__pycache__"))
+    shutil.copytree(
+        ROOT,
+        work,
+        ignore=shutil.ignore_patterns(
+            ".git", ".venv", "results", "logs", ".snakemake", "__pycache__"
+        ),
+    )
     path = work / "campaigns/smoke/campaign.yaml"
     definition = yaml.safe_load(path.read_text())
     definition["pictures"] = False
@@ -143,8 +164,14 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
     work = _small_campaign(tmp_path, **{"case_params.radius_step": 0.01, "run.max_iterations": 25})
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     command = [sys.executable, "-m", "snakemake", *CAMPAIGN]
-    campaign = subprocess.Popen(command, cwd=work, env=env, start_new_session=True,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    campaign = subprocess.Popen(
+        command,
+        cwd=work,
+        env=env,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     runs = work / "results/smoke/runs"
     deadline = time.monotonic() + 600
     while not list(runs.glob("*/run.nc")):
@@ -153,8 +180,10 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
     time.sleep(random.Random(seed).uniform(0.0, 2.0))
     # then at the first moment a run is in progress past its first checkpoint (on a loaded
     # machine the others may still be building their samples when the random moment comes)
-    while not any((d / "working/run.ckpt.npz").exists() and not (d / "run.nc").exists()
-                  for d in runs.iterdir()):  # fmt: skip
+    while not any(
+        (d / "working/run.ckpt.npz").exists() and not (d / "run.nc").exists()
+        for d in runs.iterdir()
+    ):
         assert campaign.poll() is None and time.monotonic() < deadline, "no run to resume"
         time.sleep(0.02)
     os.killpg(campaign.pid, signum)
@@ -171,11 +200,14 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
             assert _run_state(runs / name) == (kind, what), f"{name} was recomputed"
         elif kind == "resumable":
             log = (work / "logs/smoke" / name / "run.log").read_text()
-            assert f"resuming {Path('results/smoke/runs', name, 'working/run.nc')} at iteration" in log
+            assert (
+                f"resuming {Path('results/smoke/runs', name, 'working/run.nc')} at iteration" in log
+            )
             reference = driver.run(
-                resolution.load_config((runs / name / "config.yaml").read_text()), tmp_path / f"{name}.nc",
+                resolution.load_config((runs / name / "config.yaml").read_text()),
+                tmp_path / f"{name}.nc",
                 quiet=True,
-            )  # fmt: skip
+            )
             assert_same_records(netcdf.open_run(reference), netcdf.open_run(runs / name / "run.nc"))
 
 
@@ -203,8 +235,10 @@ def _slurm_cluster() -> bool:
     )
 
 
-@pytest.mark.skipif(not _slurm_cluster(), reason="no SLURM cluster here (CI starts one: "
-                    "campaigns/slurm/local-cluster.sh start)")  # fmt: skip
+@pytest.mark.skipif(
+    not _slurm_cluster(),
+    reason="no SLURM cluster here (CI starts one: campaigns/slurm/local-cluster.sh start)",
+)
 def test_on_slurm_a_run_three_time_limits_long_finishes_across_jobs(tmp_path):
     """A run of about six minutes in jobs of one minute: SLURM sends SIGTERM at each job's
     limit, the run checkpoints and stops, and the retries resume it in the next job until it
@@ -214,23 +248,51 @@ def test_on_slurm_a_run_three_time_limits_long_finishes_across_jobs(tmp_path):
     Takes 8 to 12 minutes."""
     sets = {"case_params.radius_step": 0.0001, "case_params.target_dissolved": 0.99}
     config = tmp_path / "timed.yaml"
-    config.write_text(cfg.dumps(resolution.resolve("disk_dissolution", assignments=[
-        "case_params.sample.grains=12", "case_params.dissolvable_fraction=0.25",
-        "run.max_iterations=100", *(f"{k}={v}" for k, v in sets.items()),
-    ])))  # fmt: skip
+    config.write_text(
+        cfg.dumps(
+            resolution.resolve(
+                "disk_dissolution",
+                assignments=[
+                    "case_params.sample.grains=12",
+                    "case_params.dissolvable_fraction=0.25",
+                    "run.max_iterations=100",
+                    *(f"{k}={v}" for k, v in sets.items()),
+                ],
+            )
+        )
+    )
     # one thread, as the rule's runs; the pace of iterations 50 to 100
-    timed = pfdem("run", str(config), "-o", str(tmp_path / "timed.nc"), "-q", "--threads", "1",
-                  "--log-every", "50").stderr  # fmt: skip
+    timed = pfdem(
+        "run",
+        str(config),
+        "-o",
+        str(tmp_path / "timed.nc"),
+        "-q",
+        "--threads",
+        "1",
+        "--log-every",
+        "50",
+    ).stderr
     at_50, at_100 = map(float, re.findall(r"iteration (?:50|100) .*; ([\d.]+) s elapsed", timed))
     iterations = int(50 * 360 / (at_100 - at_50))
-    work = _small_campaign(tmp_path, rows=1, profile={"runtime": 1},
-                           **sets, **{"run.max_iterations": iterations})  # fmt: skip
-    done = snakemake("--workflow-profile", "campaigns/profiles/slurm-local", *CAMPAIGN[2:],
-                     "--retries", "9", cwd=work)  # fmt: skip
+    work = _small_campaign(
+        tmp_path, rows=1, profile={"runtime": 1}, **sets, **{"run.max_iterations": iterations}
+    )
+    done = snakemake(
+        "--workflow-profile",
+        "campaigns/profiles/slurm-local",
+        *CAMPAIGN[2:],
+        "--retries",
+        "9",
+        cwd=work,
+    )
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     (run_file,) = (work / "results/smoke/runs").glob("*/run.nc")
     run = netcdf.open_run(run_file)
     assert run.sizes["iteration"] == iterations + 1  # finished (far from its target_dissolved)
-    resumed = [int(line.split("resumed at iteration ")[1].split(",")[0])
-               for line in run.attrs["history"].splitlines() if "resumed at iteration" in line]
+    resumed = [
+        int(line.split("resumed at iteration ")[1].split(",")[0])
+        for line in run.attrs["history"].splitlines()
+        if "resumed at iteration" in line
+    ]
     assert len(resumed) >= 2 and resumed == sorted(resumed) and resumed[0] > 0, resumed

@@ -77,8 +77,11 @@ def param_rows(cls: type, default: object = None, prefix: str = "") -> list[list
         meaning = f.metadata["doc"]
         if get_origin(hints[f.name]) is Literal:
             meaning += "; one of " + ", ".join(f"``{c}``" for c in get_args(hints[f.name]))
-        bounds = [f"{sign} {f.metadata[op]}" for op, sign in BOUNDS.items()
-                  if f.metadata.get(op) is not None]  # fmt: skip
+        bounds = [
+            f"{sign} {f.metadata[op]}"
+            for op, sign in BOUNDS.items()
+            if f.metadata.get(op) is not None
+        ]
         unit = f.metadata["unit"]
         rows.append([key, _value(value), "" if unit == "-" else unit, meaning, ", ".join(bounds)])
     return rows
@@ -167,8 +170,12 @@ class Campaigns(_Rst):
             out += [f"``{name}``", "~" * (len(name) + 4), "", _cell(c["description"]), ""]
             case = c["case"]
             link = f":ref:`{case} <case-{case}>`" if case in cases.BUILT_IN else f"``{case}``"
-            out += [f"Case {link}; profiles: "
-                    + ", ".join(f"``{p}``" for p in c.get("profiles", {})) + ".", ""]  # fmt: skip
+            out += [
+                f"Case {link}; profiles: "
+                + ", ".join(f"``{p}``" for p in c.get("profiles", {}))
+                + ".",
+                "",
+            ]
             rows = [[f"``{col}``", f"``{key}``"] for col, key in c.get("columns", {}).items()]
             out += _table(["run-sheet column", "config key"], rows, "30 70")
         return out
@@ -180,7 +187,11 @@ def _docstring(app, what, name, obj, options, lines: list[str]) -> None:
 
 def setup(app):
     app.connect("autodoc-process-docstring", _docstring)
-    for name, directive in [("pfdem-sections", Sections), ("pfdem-cases", Cases),
-                            ("pfdem-schema", Schema), ("pfdem-campaigns", Campaigns)]:  # fmt: skip
+    for name, directive in [
+        ("pfdem-sections", Sections),
+        ("pfdem-cases", Cases),
+        ("pfdem-schema", Schema),
+        ("pfdem-campaigns", Campaigns),
+    ]:
         app.add_directive(name, directive)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

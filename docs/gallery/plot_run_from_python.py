@@ -16,11 +16,15 @@ import matplotlib.pyplot as plt
 
 import pfdem
 
-config = pfdem.defaults("disk_dissolution", "quick", {
-    "case_params.sample.grains": 60,
-    "case_params.radius_step": 0.05,
-    "case_params.target_dissolved": 0.4,
-})  # fmt: skip
+config = pfdem.defaults(
+    "disk_dissolution",
+    "quick",
+    {
+        "case_params.sample.grains": 60,
+        "case_params.radius_step": 0.05,
+        "case_params.target_dissolved": 0.4,
+    },
+)
 run = pfdem.run(config, Path(tempfile.mkdtemp()) / "disks.nc")
 print(f"{run.sizes['iteration']} records, {int(run['converged'].sum())} relaxations converged")
 

@@ -41,8 +41,9 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     """Raise the top force by ``load_factor`` and relax."""
-    walls = replace(state.walls, target_force=state.walls.target_force
-                    * config.case_params.load_factor)  # fmt: skip
+    walls = replace(
+        state.walls, target_force=state.walls.target_force * config.case_params.load_factor
+    )
     with clock("dem"):
         stage = dem.relax(state.grains, walls, state.contacts, config.material, config.dem)
     return state.relaxed(stage)

@@ -94,9 +94,13 @@ def iteration_progress(state: Any, config: Config) -> float:
 
 def width_length_param():
     """The ``width_length`` parameter of a case that records sphericities."""
-    return param("feret", "-", "length and width of the width-to-length sphericity: maximum "
-                 "Feret length and the extent across it (the original code) or the "
-                 "minimum-area bounding rectangle")  # fmt: skip
+    return param(
+        "feret",
+        "-",
+        "length and width of the width-to-length sphericity: maximum "
+        "Feret length and the extent across it (the original code) or the "
+        "minimum-area bounding rectangle",
+    )
 
 
 def available() -> dict[str, str]:

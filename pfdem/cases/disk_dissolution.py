@@ -79,8 +79,11 @@ class State(oedometer.Equilibrium):
 def build(config: Config, clock: Clock = UNTIMED) -> State:
     """Generate and load the disks, draw the dissolvable ones, relax with friction."""
     p = config.case_params
-    oedometer.check_sample(p.sample, "this case draws its dissolvable disks among the "
-                           "sample's, by number (case_params.dissolvable_fraction)")  # fmt: skip
+    oedometer.check_sample(
+        p.sample,
+        "this case draws its dissolvable disks among the "
+        "sample's, by number (case_params.dissolvable_fraction)",
+    )
     rng = np.random.default_rng([config.run.seed, 0])
     with clock("dem"):
         made = oedometer.build_sample(config, p.sample, rng, discretise=False)

@@ -25,22 +25,36 @@ from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
 
 def sample_section(**defaults):
     """The ``case_params.sample`` section of a case, with the case's own ``defaults``."""
-    return section(SampleParams(**defaults), "the oedometer sample: grains, size classes, box, "
-                   "load and loadings (paper §3.1)")  # fmt: skip
+    return section(
+        SampleParams(**defaults),
+        "the oedometer sample: grains, size classes, box, load and loadings (paper §3.1)",
+    )
 
 
 def build_sample(
-    config: Config, params: SampleParams, rng: np.random.Generator, *, discretise: bool,
+    config: Config,
+    params: SampleParams,
+    rng: np.random.Generator,
+    *,
+    discretise: bool,
     n_vertices: int = 80,
-) -> sample.Sample:  # fmt: skip
+) -> sample.Sample:
     """The loaded sample of ``params``: drawn (:func:`pfdem.dem.sample.generate`), or the
     grains of ``params.file`` (:func:`pfdem.dem.sample.from_grains`)."""
     if params.file:
         given = samples.read(params.file)
-        return sample.from_grains(config.material, config.dem, rng, params, given,
-                                  discretise=discretise, n_vertices=n_vertices)  # fmt: skip
-    return sample.generate(config.material, config.dem, rng, params, discretise=discretise,
-                           n_vertices=n_vertices)  # fmt: skip
+        return sample.from_grains(
+            config.material,
+            config.dem,
+            rng,
+            params,
+            given,
+            discretise=discretise,
+            n_vertices=n_vertices,
+        )
+    return sample.generate(
+        config.material, config.dem, rng, params, discretise=discretise, n_vertices=n_vertices
+    )
 
 
 def relaxed_sample(
@@ -60,8 +74,10 @@ def check_sample(p: SampleParams, no_dissolvable: str | None = None) -> None:
     """One-line errors for a sample whose size classes and fractions do not pair up, or that
     has a dissolvable population where the case says why it must have none
     (``no_dissolvable``)."""
-    psds = (("radii", p.radii, p.fractions),
-            ("dissolvable sizes", p.dissolvable_sizes, p.dissolvable_fractions))  # fmt: skip
+    psds = (
+        ("radii", p.radii, p.fractions),
+        ("dissolvable sizes", p.dissolvable_sizes, p.dissolvable_fractions),
+    )
     for name, sizes, fractions in psds:
         if len(sizes) != len(fractions):
             raise ConfigError(
@@ -86,14 +102,19 @@ class Relaxation:
     @staticmethod
     def of(stage: dem.Stage, built: bool = True) -> Relaxation:
         """The report of ``stage``; ``built`` False: the sample's loadings did not converge."""
-        return Relaxation(stage.steps, stage.converged and built, stage.unbalanced, stage.dt,
-                          stage.dt_ratio)  # fmt: skip
+        return Relaxation(
+            stage.steps, stage.converged and built, stage.unbalanced, stage.dt, stage.dt_ratio
+        )
 
     def record(self) -> dict[str, float]:
         """Its variables of the run file (:mod:`pfdem.io.schema`)."""
-        return {"dem_steps": self.steps, "converged": int(self.converged),
-                "unbalanced_force": self.unbalanced, "dt_dem": self.dt,
-                "dt_ratio": self.dt_ratio}  # fmt: skip
+        return {
+            "dem_steps": self.steps,
+            "converged": int(self.converged),
+            "unbalanced_force": self.unbalanced,
+            "dt_dem": self.dt,
+            "dt_ratio": self.dt_ratio,
+        }
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,16 +135,27 @@ class Equilibrium:
         """Iteration 0 at the relaxed built sample ``stage`` (``converged`` False: its
         loadings did not converge), with the case's ``own`` fields."""
         _, _, y0, y1 = box(stage.walls)
-        return cls(iteration=0, grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
-                   reference_height=float(y1 - y0), relaxation=Relaxation.of(stage, converged),
-                   **own)  # fmt: skip
+        return cls(
+            iteration=0,
+            grains=stage.grains,
+            walls=stage.walls,
+            contacts=stage.contacts,
+            reference_height=float(y1 - y0),
+            relaxation=Relaxation.of(stage, converged),
+            **own,
+        )
 
     def relaxed(self, stage: dem.Stage, **changes: Any) -> Self:
         """The next iteration at the equilibrium ``stage``, with the case's ``changes``."""
         return dataclasses.replace(
-            self, iteration=self.iteration + 1, grains=stage.grains, walls=stage.walls,
-            contacts=stage.contacts, relaxation=Relaxation.of(stage), **changes,
-        )  # fmt: skip
+            self,
+            iteration=self.iteration + 1,
+            grains=stage.grains,
+            walls=stage.walls,
+            contacts=stage.contacts,
+            relaxation=Relaxation.of(stage),
+            **changes,
+        )
 
     def observables(self) -> dict[str, float]:
         """The :func:`observables` of the equilibrium and the report of its relaxation."""

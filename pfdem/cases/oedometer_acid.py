@@ -47,28 +47,47 @@ from pfdem.timing import UNTIMED, Clock
 class Params:
     """Sample, acid dissolution and stop criterion of the acid oedometer (paper Table 1)."""
 
-    sample: SampleParams = oedometer.sample_section(dissolvable_fraction=0.15,
-                                                    dissolvable_shape="square")  # fmt: skip
+    sample: SampleParams = oedometer.sample_section(
+        dissolvable_fraction=0.15, dissolvable_shape="square"
+    )
     vertices: int = param(80, "1", "vertices per grain outline (a multiple of 4)", ge=8)
-    size_step: float = param(0.005, "1", "equivalent radius dissolved per iteration / R̄_d,0 "
-                             "(paper: 0.5 %)", gt=0.0, lt=0.5)  # fmt: skip
+    size_step: float = param(
+        0.005,
+        "1",
+        "equivalent radius dissolved per iteration / R̄_d,0 (paper: 0.5 %)",
+        gt=0.0,
+        lt=0.5,
+    )
     tilt_fraction: float = param(
-        96.0, "1", "acid energy e / (16h/3), the limit of a stable grain interior (96: the "
+        96.0,
+        "1",
+        "acid energy e / (16h/3), the limit of a stable grain interior (96: the "
         "original code's e = 32·16h, where squares erode as squares; below 1 curvature rounds "
-        "them)", gt=0.0,
+        "them)",
+        gt=0.0,
     )
     extraction: Literal["track", "contour"] = param(
-        "track", "-", "new outlines: the polygon moved onto the η = ½ front edge by edge "
-        "(keeps corners), or the resampled contour (rounds them a little every iteration)"
+        "track",
+        "-",
+        "new outlines: the polygon moved onto the η = ½ front edge by edge "
+        "(keeps corners), or the resampled contour (rounds them a little every iteration)",
     )
     rebuild: Literal["signed_distance", "radial"] = param(
-        "signed_distance", "-", "η rebuild profile: true distance, or the paper's radial one")
-    min_size: float = param(0.2, "1", "remove a grain below this fraction of its initial "
-                            "equivalent radius", gt=0.0, lt=1.0)  # fmt: skip
-    target_dissolved: float = param(0.6, "1", "stop at this dissolved fraction of the "
-                                    "dissolvable surface", gt=0.0, lt=1.0)  # fmt: skip
-    dissolve: bool = param(True, "-", "false: the no-dissolution control (same iterations, no "
-                           "material removed)")  # fmt: skip
+        "signed_distance", "-", "η rebuild profile: true distance, or the paper's radial one"
+    )
+    min_size: float = param(
+        0.2,
+        "1",
+        "remove a grain below this fraction of its initial equivalent radius",
+        gt=0.0,
+        lt=1.0,
+    )
+    target_dissolved: float = param(
+        0.6, "1", "stop at this dissolved fraction of the dissolvable surface", gt=0.0, lt=1.0
+    )
+    dissolve: bool = param(
+        True, "-", "false: the no-dissolution control (same iterations, no material removed)"
+    )
 
 
 PROFILES = {
@@ -108,8 +127,10 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         raise ConfigError("oedometer_acid needs phasefield.mode: acid")
     oedometer.check_sample(p.sample)
     if not (p.sample.dissolvable_fraction > 0.0 or p.sample.file):
-        raise ConfigError("case_params.sample.dissolvable_fraction must be > 0: the acid "
-                          "dissolves the dissolvable grains")  # fmt: skip
+        raise ConfigError(
+            "case_params.sample.dissolvable_fraction must be > 0: the acid "
+            "dissolves the dissolvable grains"
+        )
     if p.sample.dissolvable_shape == "square" and p.vertices % 4:
         raise ConfigError(f"case_params.vertices = {p.vertices}: squares need a multiple of 4")
     with clock("dem"):
@@ -121,10 +142,18 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     initial_area = np.zeros(int(g.ident.max()) + 1)
     initial_area[g.ident] = polygon.area(g.shape)
     return State.built(
-        stage, built, time=0.0, initial_area=initial_area, dissolvable_ids=g.ident[diss],
-        patch_radius=float(polygon.lengths(g.shape[diss]).max()), gain=1.0,
-        size_reduction=0.0, removed=0, lost_area=0.0, scheduled=0.0,
-    )  # fmt: skip
+        stage,
+        built,
+        time=0.0,
+        initial_area=initial_area,
+        dissolvable_ids=g.ident[diss],
+        patch_radius=float(polygon.lengths(g.shape[diss]).max()),
+        gain=1.0,
+        size_reduction=0.0,
+        removed=0,
+        lost_area=0.0,
+        scheduled=0.0,
+    )
 
 
 def _scheduled(state: State, config: Config) -> float:
@@ -141,27 +170,42 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     p = config.case_params
     if not p.dissolve:
         with clock("dem"):
-            relaxed = dem.relax(state.grains, state.walls, state.contacts, config.material,
-                                config.dem)  # fmt: skip
-        return state.relaxed(relaxed, scheduled=_scheduled(state, config), size_reduction=0.0,
-                             removed=0)  # fmt: skip
+            relaxed = dem.relax(
+                state.grains, state.walls, state.contacts, config.material, config.dem
+            )
+        return state.relaxed(
+            relaxed, scheduled=_scheduled(state, config), size_reduction=0.0, removed=0
+        )
     g = state.grains
     r0 = _initial_dissolvable_radius(state)
     depth = p.size_step * r0
     initial = _r_eq(state.initial_area[g.ident[g.kind == DISSOLVABLE]])
     outcome = acid.iterate(
-        g, state.walls, state.contacts, config.material, config.dem, config.phasefield,
-        e=acid.tilt(config.phasefield, p.tilt_fraction), depth=depth, gain=state.gain,
-        smallest=p.min_size * initial, patch_radius=state.patch_radius, method=p.rebuild,
-        extraction=p.extraction, clock=clock,
-    )  # fmt: skip
+        g,
+        state.walls,
+        state.contacts,
+        config.material,
+        config.dem,
+        config.phasefield,
+        e=acid.tilt(config.phasefield, p.tilt_fraction),
+        depth=depth,
+        gain=state.gain,
+        smallest=p.min_size * initial,
+        patch_radius=state.patch_radius,
+        method=p.rebuild,
+        extraction=p.extraction,
+        clock=clock,
+    )
     result = outcome.dissolution
     return state.relaxed(
-        outcome.relaxed, scheduled=_scheduled(state, config), time=state.time + result.interval,
+        outcome.relaxed,
+        scheduled=_scheduled(state, config),
+        time=state.time + result.interval,
         gain=acid.next_gain(state.gain, depth, outcome.achieved),
-        size_reduction=outcome.achieved / r0, removed=outcome.removed,
+        size_reduction=outcome.achieved / r0,
+        removed=outcome.removed,
         lost_area=state.lost_area + float(result.lost_area.sum()),
-    )  # fmt: skip
+    )
 
 
 def _initial_dissolvable_radius(state: State) -> float:
@@ -197,11 +241,12 @@ def record(state: State) -> dict[str, float]:
         "dissolved_fraction_total": lost / total,
         "dissolved_area": lost,
         "mean_radius": float(_r_eq(polygon.area(state.grains.shape[diss])).mean())
-        if diss.any() else 0.0,
+        if diss.any()
+        else 0.0,
         "size_reduction": state.size_reduction,
         "grains_removed": state.removed,
         **state.observables(),
-    }  # fmt: skip
+    }
 
 
 snapshot = State.snapshot

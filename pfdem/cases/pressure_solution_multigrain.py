@@ -80,13 +80,17 @@ class Params:
     )
     pf_steps: int = param(8, "1", "phase-field steps per iteration (Table 3: 8)", ge=1)
     dilation: float = param(
-        48e-6, "m", "side of the square κ_c structuring element (the original's 3 × 3 nodes "
-        "at 24 µm)", ge=0.0,
-    )  # fmt: skip
+        48e-6,
+        "m",
+        "side of the square κ_c structuring element (the original's 3 × 3 nodes at 24 µm)",
+        ge=0.0,
+    )
     colouring_margin: float = param(
-        0.5, "1", "extra clearance / R̄ between the reaches of grains that may share a phase "
-        "variable", gt=0.0,
-    )  # fmt: skip
+        0.5,
+        "1",
+        "extra clearance / R̄ between the reaches of grains that may share a phase variable",
+        gt=0.0,
+    )
     calibration_level: float = param(
         0.06, "J/m3", "peak E_mec of the calibration contact, which fixes α (Table 3)", gt=0.0
     )
@@ -132,9 +136,11 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         stage, built = oedometer.relaxed_sample(config, p.sample, p.vertices)
     g = stage.grains
     grains = replace(
-        g, kind=np.full(g.count, DISSOLVABLE), velocity=np.zeros_like(g.velocity),
+        g,
+        kind=np.full(g.count, DISSOLVABLE),
+        velocity=np.zeros_like(g.velocity),
         spin=np.zeros_like(g.spin),
-    )  # fmt: skip
+    )
     x0, x1, y0, y1 = box(stage.walls)
     r = _mean_radius(p)
     margin = p.mesh_margin * r
@@ -143,19 +149,29 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         m = ps.mesh(tuple(extent.tolist()), config.phasefield, (p.dilation, p.dilation))
         outlines = dem.world_vertices(grains)
         force = p.sample.line_force_factor * config.material.young_modulus * r * 2.0 * r
-        cal = ps.pressed_calibration(m, config.material, r, force, p.vertices,
-                                     p.calibration_level)  # fmt: skip
+        cal = ps.pressed_calibration(m, config.material, r, force, p.vertices, p.calibration_level)
         pairs = ps.contact_energies(grains, stage.contacts, config.material)
         colouring = ps.colour(m, grains, p.colouring_margin * r)
         sources = ps.sources(
-            m, ps.rebuild(m, outlines), colouring, np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
+            m,
+            ps.rebuild(m, outlines),
+            colouring,
+            np.zeros(m.ctx.n_nodes),
+            pairs,
+            cal.alpha,
             config.phasefield,
-        )  # fmt: skip
+        )
     return State.built(
-        replace(stage, grains=grains), built, time=0.0, sources=sources, extent=extent,
-        alpha=cal.alpha, calibration_overlap=cal.overlap,
-        sphericity=sphericity_indices(outlines, p.width_length), balance=ps.balance(m, sources),
-    )  # fmt: skip
+        replace(stage, grains=grains),
+        built,
+        time=0.0,
+        sources=sources,
+        extent=extent,
+        alpha=cal.alpha,
+        calibration_overlap=cal.overlap,
+        sphericity=sphericity_indices(outlines, p.width_length),
+        balance=ps.balance(m, sources),
+    )
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -164,17 +180,26 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     p = config.case_params
     m = mesh(state, config)
     it = ps.iterate(
-        m, state.sources, state.grains,
+        m,
+        state.sources,
+        state.grains,
         ps.relaxation(state.walls, state.contacts, config.material, config.dem, clock),
-        config.phasefield, n_steps=p.pf_steps, vertices=p.vertices, convex=True,
-        margin=p.colouring_margin * _mean_radius(p), alpha=state.alpha,
-        iteration=state.iteration + 1, clock=clock,
-    )  # fmt: skip
+        config.phasefield,
+        n_steps=p.pf_steps,
+        vertices=p.vertices,
+        convex=True,
+        margin=p.colouring_margin * _mean_radius(p),
+        alpha=state.alpha,
+        iteration=state.iteration + 1,
+        clock=clock,
+    )
     return state.relaxed(
-        it.motion.report, time=state.time + it.elapsed, sources=it.sources,
+        it.motion.report,
+        time=state.time + it.elapsed,
+        sources=it.sources,
         sphericity=sphericity_indices(dem.world_vertices(it.shaped), p.width_length),
         balance=ps.balance(m, it.sources, it),
-    )  # fmt: skip
+    )
 
 
 done, progress = no_criterion, iteration_progress

@@ -62,22 +62,29 @@ class Params:
     """Two equal disks at a held overlap (paper §4, Table 2)."""
 
     radius: float = param(100e-6, "m", "initial radius R of both grains", gt=0.0)
-    overlap: float = param(0.1, "1", "imposed overlap δ along the line of centres / R",
-                           gt=0.0, lt=1.0)  # fmt: skip
+    overlap: float = param(
+        0.1, "1", "imposed overlap δ along the line of centres / R", gt=0.0, lt=1.0
+    )
     domain: tuple[float, float] = param(
-        (1.3, 2.1), "1", "half-sizes of the mesh rectangle / R: across (x) and along (y) the "
-        "line of centres", gt=0.0,
-    )  # fmt: skip
+        (1.3, 2.1),
+        "1",
+        "half-sizes of the mesh rectangle / R: across (x) and along (y) the line of centres",
+        gt=0.0,
+    )
     vertices: int = param(80, "1", "vertices of each grain outline", ge=8)
     pf_steps: int = param(6, "1", "phase-field steps per iteration (Table 2: 6)", ge=1)
     dilation: tuple[float, float] = param(
-        (24e-6, 12e-6), "m", "extent of the κ_c structuring element along and across the "
-        "contact plane (the original's 10 × 6 nodes)", ge=0.0,
-    )  # fmt: skip
+        (24e-6, 12e-6),
+        "m",
+        "extent of the κ_c structuring element along and across the "
+        "contact plane (the original's 10 × 6 nodes)",
+        ge=0.0,
+    )
     separation: bool = param(
-        False, "-", "also move the grains apart when the measured overlap exceeds δ (the "
-        "original code)",
-    )  # fmt: skip
+        False,
+        "-",
+        "also move the grains apart when the measured overlap exceeds δ (the original code)",
+    )
     calibration_level: float = param(
         0.2, "J/m3", "peak E_mec of the initial contact, which fixes α (stability level)", gt=0.0
     )
@@ -137,8 +144,14 @@ def _check(config: Config, width: float) -> None:
         )
 
 
-def _measures(m: ps.Mesh, config: Config, sources: ps.Sources, outlines: np.ndarray,
-              approach: float, overlap: float) -> Measures:  # fmt: skip
+def _measures(
+    m: ps.Mesh,
+    config: Config,
+    sources: ps.Sources,
+    outlines: np.ndarray,
+    approach: float,
+    overlap: float,
+) -> Measures:
     p = config.case_params
     d0 = (2.0 - p.overlap) * p.radius
     centre_c = float((m.ctx.probes @ sources.fields.c)[0])
@@ -159,19 +172,43 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
     m = mesh(config)
     _check(config, m.width)
     with clock("coupling"):
-        cal = ps.calibration(m, config.material, p.radius, p.overlap * p.radius, np.zeros(2),
-                             p.vertices, p.calibration_level)  # fmt: skip
+        cal = ps.calibration(
+            m,
+            config.material,
+            p.radius,
+            p.overlap * p.radius,
+            np.zeros(2),
+            p.vertices,
+            p.calibration_level,
+        )
         sigma = 4.0 / 3.0 * config.material.density * p.radius
         grains = dem.polygons(cal.outlines, sigma, np.full(2, DISSOLVABLE))
         pairs = (np.array([0]), np.array([1]), np.array([cal.energy]))
         sources = ps.sources(
-            m, cal.eta, ps.colour(m, grains, None), np.zeros(m.ctx.n_nodes), pairs, cal.alpha,
-            config.phasefield, move_out=False,
-        )  # fmt: skip
+            m,
+            cal.eta,
+            ps.colour(m, grains, None),
+            np.zeros(m.ctx.n_nodes),
+            pairs,
+            cal.alpha,
+            config.phasefield,
+            move_out=False,
+        )
     overlap, _ = ps.centre_line_overlap(cal.outlines)
     measures = _measures(m, config, sources, cal.outlines, 0.0, overlap)
-    return State(0, p.radius, 0.0, 0.0, cal.alpha, cal.energy, grains, sources, cal.outlines,
-                 ps.balance(m, sources), measures)  # fmt: skip
+    return State(
+        0,
+        p.radius,
+        0.0,
+        0.0,
+        cal.alpha,
+        cal.energy,
+        grains,
+        sources,
+        cal.outlines,
+        ps.balance(m, sources),
+        measures,
+    )
 
 
 def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
@@ -180,19 +217,33 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     p = config.case_params
     m = mesh(config)
     it = ps.iterate(
-        m, state.sources, state.grains,
+        m,
+        state.sources,
+        state.grains,
         ps.held_contact(p.overlap * p.radius, state.elastic_energy, p.separation),
-        config.phasefield, n_steps=p.pf_steps, vertices=p.vertices, convex=False, margin=None,
-        alpha=state.alpha, move_out=p.move_out, iteration=state.iteration + 1, clock=clock,
-    )  # fmt: skip
+        config.phasefield,
+        n_steps=p.pf_steps,
+        vertices=p.vertices,
+        convex=False,
+        margin=None,
+        alpha=state.alpha,
+        move_out=p.move_out,
+        iteration=state.iteration + 1,
+        clock=clock,
+    )
     held = it.motion.report
     approach = state.approach + held.approach
     return replace(
-        state, iteration=state.iteration + 1, time=state.time + it.elapsed, approach=approach,
-        grains=it.motion.grains, sources=it.sources, outlines=held.outlines,
+        state,
+        iteration=state.iteration + 1,
+        time=state.time + it.elapsed,
+        approach=approach,
+        grains=it.motion.grains,
+        sources=it.sources,
+        outlines=held.outlines,
         balance=ps.balance(m, it.sources, it),
         measures=_measures(m, config, it.sources, held.outlines, approach, held.overlap),
-    )  # fmt: skip
+    )
 
 
 done, progress = no_criterion, iteration_progress

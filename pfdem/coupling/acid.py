@@ -173,8 +173,9 @@ def dissolve(
             fields, phasefield.Sources(tilt=e), ctx, params, duration=interval
         )
     with clock("coupling"):
-        return _extracted(shape, ctx, eta, fields.eta, width, extraction, interval,
-                          len(diagnostics.dt))  # fmt: skip
+        return _extracted(
+            shape, ctx, eta, fields.eta, width, extraction, interval, len(diagnostics.dt)
+        )
 
 
 def _extracted(shape, ctx, rebuilt, eta, width, extraction, interval, steps) -> Dissolution:
@@ -204,9 +205,16 @@ def _extracted(shape, ctx, rebuilt, eta, width, extraction, interval, steps) -> 
         shift[d] = outline.centroid
         area[d], moment[d], lost[d] = outline.area, outline.polar_moment, outline.lost_area
     return Dissolution(
-        new_shape, shift, area, moment, gone, lost,
-        float(interior.min()) if interior.size else 1.0, interval, steps,
-    )  # fmt: skip
+        new_shape,
+        shift,
+        area,
+        moment,
+        gone,
+        lost,
+        float(interior.min()) if interior.size else 1.0,
+        interval,
+        steps,
+    )
 
 
 def iterate(
@@ -243,17 +251,28 @@ def iterate(
     diss = np.flatnonzero(grains.kind == DISSOLVABLE)
     before = polygon.equivalent_radius(polygon.area(grains.shape[diss]))
     result = dissolve(
-        grains.shape[diss], patch(patch_radius, params), params, e, depth, gain, method,
-        extraction, clock,
-    )  # fmt: skip
+        grains.shape[diss],
+        patch(patch_radius, params),
+        params,
+        e,
+        depth,
+        gain,
+        method,
+        extraction,
+        clock,
+    )
     with clock("coupling"):
         alive = ~result.gone
         idx = diss[alive]
         turned = polygon.rotate(result.shift[alive][:, None, :], grains.angle[idx])[:, 0]
         grains = dem.reshaped(
-            grains, idx, result.shape[alive], grains.position[idx] + turned,
-            result.area[alive], result.polar_moment[alive],
-        )  # fmt: skip
+            grains,
+            idx,
+            result.shape[alive],
+            grains.position[idx] + turned,
+            result.area[alive],
+            result.polar_moment[alive],
+        )
         after = polygon.equivalent_radius(result.area)
         achieved = float((before - after)[alive].mean()) if alive.any() else depth
         keep = np.ones(grains.count, dtype=bool)

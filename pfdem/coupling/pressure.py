@@ -62,9 +62,7 @@ def structure(ctx: pf.Context, extent: tuple[float, float]) -> np.ndarray:
     return np.ones((ny, nx), dtype=bool)
 
 
-def kappa_map(
-    ctx: pf.Context, eta: np.ndarray, kappa_c: float, element: np.ndarray
-) -> np.ndarray:
+def kappa_map(ctx: pf.Context, eta: np.ndarray, kappa_c: float, element: np.ndarray) -> np.ndarray:
     """Nodal κ_c (N,) m²/s of the phase variables ``eta`` (P, N): κ_c on the dilated
     pore-or-contact nodes, 0 inside single grains (appendix E)."""
     image = solute.diffusivity_map(pf.to_image(ctx, eta), kappa_c, element)
@@ -128,10 +126,13 @@ def split(
         if members.size == 1:
             out[members[0]] = eta[v]
             continue
-        gap = np.hypot(
-            points[None, :, 0] - centre[members, None, 0],
-            points[None, :, 1] - centre[members, None, 1],
-        ) - reach[members, None]
+        gap = (
+            np.hypot(
+                points[None, :, 0] - centre[members, None, 0],
+                points[None, :, 1] - centre[members, None, 1],
+            )
+            - reach[members, None]
+        )
         nearest = np.argmin(gap, axis=0)
         for k, g in enumerate(members):
             out[g] = np.where(nearest == k, eta[v], 0.0)

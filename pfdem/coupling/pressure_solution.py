@@ -60,10 +60,12 @@ def mesh(
     κ_c structuring element, ``probes`` points (m) where fields are read."""
     ctx = pf.setup(extent, params, probes=None if probes is None else np.array(probes))
     return Mesh(
-        ctx, pf.to_image(ctx, ctx.mass), pressure.structure(ctx, dilation),
+        ctx,
+        pf.to_image(ctx, ctx.mass),
+        pressure.structure(ctx, dilation),
         pressure.DiffusionCache(ctx),
         pf.cosine_width(params.gradient_coefficient, params.barrier_height),
-    )  # fmt: skip
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,10 +125,14 @@ class Balance:
 
     def record(self) -> dict[str, float]:
         """Its variables of the run file, with ``mass_total`` = Σ∫η + ∫c."""
-        return {"eta_integral": self.eta_integral, "solute_integral": self.solute_integral,
-                "mass_total": self.eta_integral + self.solute_integral, "dt_pf": self.dt_pf,
-                "interpolation_change": self.interpolation_change,
-                "solute_moved": self.solute_moved}  # fmt: skip
+        return {
+            "eta_integral": self.eta_integral,
+            "solute_integral": self.solute_integral,
+            "mass_total": self.eta_integral + self.solute_integral,
+            "dt_pf": self.dt_pf,
+            "interpolation_change": self.interpolation_change,
+            "solute_moved": self.solute_moved,
+        }
 
 
 def balance(m: Mesh, sources: Sources, it: Iteration | None = None) -> Balance:
@@ -179,9 +185,14 @@ class Calibration:
 
 
 def calibration(
-    m: Mesh, material: MaterialParams, radius: float, overlap: float, centre: np.ndarray,
-    vertices: int, level: float,
-) -> Calibration:  # fmt: skip
+    m: Mesh,
+    material: MaterialParams,
+    radius: float,
+    overlap: float,
+    centre: np.ndarray,
+    vertices: int,
+    level: float,
+) -> Calibration:
     """Two ``vertices``-gons of ``radius`` m centred at ``centre`` (2,) m ± (R − δ/2) along
     y, overlapping by δ = ``overlap`` m: their fields on ``m``, the Hertz energy U of the
     contact and the α that gives it the peak E_mec ``level`` J/m³."""
@@ -287,13 +298,19 @@ def reshape(
     centroid = np.array([o.centroid for o in found])
     outlines = np.stack([o.vertices for o in found])
     at_rest = replace(
-        grains, angle=np.zeros(grains.count), velocity=np.zeros((grains.count, 2)),
+        grains,
+        angle=np.zeros(grains.count),
+        velocity=np.zeros((grains.count, 2)),
         spin=np.zeros(grains.count),
-    )  # fmt: skip
+    )
     shaped = dem.reshaped(
-        at_rest, np.arange(grains.count), np.stack([o.vertices - o.centroid for o in found]),
-        centroid, np.array([o.area for o in found]), np.array([o.polar_moment for o in found]),
-    )  # fmt: skip
+        at_rest,
+        np.arange(grains.count),
+        np.stack([o.vertices - o.centroid for o in found]),
+        centroid,
+        np.array([o.area for o in found]),
+        np.array([o.polar_moment for o in found]),
+    )
     return shaped, outlines
 
 
@@ -307,9 +324,14 @@ def follow(
     moved, worst = np.empty_like(eta_grains), 0.0
     for g in range(len(eta_grains)):
         image, change = dem_to_pf.follow(
-            pf.to_image(ctx, eta_grains[g]), ctx.xs, ctx.ys, before.position[g],
-            after.position[g], float(after.angle[g] - before.angle[g]), weights=m.mass_image,
-        )  # fmt: skip
+            pf.to_image(ctx, eta_grains[g]),
+            ctx.xs,
+            ctx.ys,
+            before.position[g],
+            after.position[g],
+            float(after.angle[g] - before.angle[g]),
+            weights=m.mass_image,
+        )
         moved[g] = pf.to_nodal(ctx, image)
         worst = max(worst, change, key=abs)
     return moved, worst
@@ -328,9 +350,12 @@ def contact_energies(
 
 
 def relaxation(
-    walls: Walls, contacts: Contacts, material: MaterialParams, params: DEMParams,
+    walls: Walls,
+    contacts: Contacts,
+    material: MaterialParams,
+    params: DEMParams,
     clock: Clock = UNTIMED,
-) -> Mechanics:  # fmt: skip
+) -> Mechanics:
     """The DEM as mechanics: the grains relaxed to equilibrium in ``walls`` from the last
     equilibrium's ``contacts`` (its report: the :class:`pfdem.dem.Stage`)."""
 
@@ -413,7 +438,13 @@ def iterate(
     with clock("coupling"):
         eta_grains, change = follow(m, eta_grains, shaped, motion.grains)
         made = sources(
-            m, eta_grains, colour(m, motion.grains, margin), fields.c, motion.pairs, alpha,
-            params, move_out,
-        )  # fmt: skip
+            m,
+            eta_grains,
+            colour(m, motion.grains, margin),
+            fields.c,
+            motion.pairs,
+            alpha,
+            params,
+            move_out,
+        )
     return Iteration(made, shaped, motion, elapsed, mean_step, change)

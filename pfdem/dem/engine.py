@@ -73,8 +73,12 @@ class Trace:
         """``first`` followed by ``second`` (``first`` may be None)."""
         if first is None:
             return second
-        return Trace(*(np.concatenate([getattr(first, f.name), getattr(second, f.name)])
-                       for f in fields(second)))  # fmt: skip
+        return Trace(
+            *(
+                np.concatenate([getattr(first, f.name), getattr(second, f.name)])
+                for f in fields(second)
+            )
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -314,9 +318,17 @@ class _Work:
             np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, w)), np.zeros((n, w)), np.zeros(n)
         )
         status, step, grain, neighbours, builds, self.pairs = kernels.advance(
-            n, self.params, self.outline, self.body, self.motion, self.boundary, self.pairs,
-            self.wall_contacts, True, series,
-        )  # fmt: skip
+            n,
+            self.params,
+            self.outline,
+            self.body,
+            self.motion,
+            self.boundary,
+            self.pairs,
+            self.wall_contacts,
+            True,
+            series,
+        )
         self.rebuilds += builds
         if status == kernels.TOO_MANY_PAIRS:
             raise DEMError(
@@ -480,9 +492,12 @@ def _criteria(tr: Trace, walls: Walls, dem: DEMParams, r_mean: float) -> dict[st
         k0 = k0_series(walls, tr.wall_force, tr.wall_offset)
         k0_ok = bool(np.isfinite(k0).all() and k0.max() - k0.min() <= dem.k0_tolerance)
     return {
-        "kinetic energy": kin, "force balance": balance, "top force": force,
-        "wall position": wall, "k0": k0_ok,
-    }  # fmt: skip
+        "kinetic energy": kin,
+        "force balance": balance,
+        "top force": force,
+        "wall position": wall,
+        "k0": k0_ok,
+    }
 
 
 log = logging.getLogger(__name__)
@@ -577,8 +592,9 @@ def run(
     reports the equilibrium criteria on the last window."""
     if n_steps < 1:
         raise DEMError(f"n_steps must be ≥ 1, got {n_steps}")
-    return _stage(grains, walls, contacts, material, dem, n_max=int(n_steps), dt=dt,
-                  until_equilibrium=False)
+    return _stage(
+        grains, walls, contacts, material, dem, n_max=int(n_steps), dt=dt, until_equilibrium=False
+    )
 
 
 def relax(
@@ -597,5 +613,14 @@ def relax(
     from the input check (default ``contacts``; the build's second loading starts without
     contacts but from the first loading's overlaps)."""
     n_max = None if max_steps is None else int(max_steps)
-    return _stage(grains, walls, contacts, material, dem, n_max=n_max, dt=None,
-                  until_equilibrium=True, known=known)
+    return _stage(
+        grains,
+        walls,
+        contacts,
+        material,
+        dem,
+        n_max=n_max,
+        dt=None,
+        until_equilibrium=True,
+        known=known,
+    )

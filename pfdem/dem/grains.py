@@ -164,9 +164,13 @@ def reshaped(
     inertia[index] = sigma * polar_moment
     radius[index] = hertz_radius(shape)
     return dataclasses.replace(
-        grains, shape=new_shape, position=new_position, mass=mass, inertia=inertia,
+        grains,
+        shape=new_shape,
+        position=new_position,
+        mass=mass,
+        inertia=inertia,
         radius=radius,
-    )  # fmt: skip
+    )
 
 
 def kept(grains: Grains, contacts: Contacts, keep: np.ndarray) -> tuple[Grains, Contacts]:

@@ -86,6 +86,6 @@ def critical_time_step(grains: Grains, material: MaterialParams) -> float:
     """Δt_crit = π·L_min/(0.1631ν + 0.8766)·√(ρ/G), s."""
     nu = material.poisson_ratio
     g = material.young_modulus / (2.0 * (1.0 + nu))
-    return math.pi * smallest_length(grains) / (0.1631 * nu + 0.8766) * math.sqrt(
-        material.density / g
+    return (
+        math.pi * smallest_length(grains) / (0.1631 * nu + 0.8766) * math.sqrt(material.density / g)
     )

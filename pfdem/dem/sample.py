@@ -125,10 +125,13 @@ def _load(what: str, grains: Grains, walls: Walls, material, loading, steps, kno
     started = time.perf_counter()
     stage = relax(grains, walls, Contacts.empty(), material, loading, steps, known)
     log.info(
-        "sample: %s done: %d steps, k0 %.3g, %s, %.1f s", what.partition(" (")[0], stage.steps,
+        "sample: %s done: %d steps, k0 %.3g, %s, %.1f s",
+        what.partition(" (")[0],
+        stage.steps,
         measure(stage.grains, stage.walls, stage.contacts).k0,
-        "converged" if stage.converged else "NOT converged", time.perf_counter() - started,
-    )  # fmt: skip
+        "converged" if stage.converged else "NOT converged",
+        time.perf_counter() - started,
+    )
     return stage
 
 
@@ -168,8 +171,9 @@ def from_grains(
         radius = given.radius
         lo = (given.position - radius[:, None]).min(axis=0)
         hi = (given.position + radius[:, None]).max(axis=0)
-    check_fits(given.count * n_vertices * GRAIN_BYTES_PER_VERTEX,
-               f"a sample of {given.count} grains")  # fmt: skip
+    check_fits(
+        given.count * n_vertices * GRAIN_BYTES_PER_VERTEX, f"a sample of {given.count} grains"
+    )
     undissolvable = given.kind == UNDISSOLVABLE
     r_u = float(radius[undissolvable].mean() if undissolvable.any() else radius.mean())
     sigma = np.zeros(given.count)
@@ -179,21 +183,35 @@ def from_grains(
     width = float(hi[0] - lo[0])
     top_force = params.line_force_factor * material.young_modulus * r_u * width
     walls = oedometer(float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]), top_force)
-    log.info("sample: %d grains read (%d dissolvable) in a box of %.3g × %.3g mm, top force "
-             "%.3g N", given.count, int((~undissolvable).sum()), 1e3 * width,
-             1e3 * float(hi[1] - lo[1]), top_force)  # fmt: skip
+    log.info(
+        "sample: %d grains read (%d dissolvable) in a box of %.3g × %.3g mm, top force %.3g N",
+        given.count,
+        int((~undissolvable).sum()),
+        1e3 * width,
+        1e3 * float(hi[1] - lo[1]),
+        top_force,
+    )
     none = np.zeros(given.count, bool)
     if given.outlines is not None:
         grains = polygons(given.outlines, sigma, given.kind)
-        only = _load(f"loading 1 of 1 (outlines, {params.preparation})", grains, walls, material,
-                     loading, params.loading_steps)  # fmt: skip
+        only = _load(
+            f"loading 1 of 1 (outlines, {params.preparation})",
+            grains,
+            walls,
+            material,
+            loading,
+            params.loading_steps,
+        )
         return Sample(only.grains, only.walls, only.contacts, none, radius, (only,))
     loadings = 2 if discretise else 1
     first = _load(
         f"loading 1 of {loadings} (disks, {params.preparation})",
-        disks(given.position, radius, sigma, given.kind), walls, material, loading,
+        disks(given.position, radius, sigma, given.kind),
+        walls,
+        material,
+        loading,
         params.loading_steps,
-    )  # fmt: skip
+    )
     if not discretise:
         return Sample(first.grains, first.walls, first.contacts, none, radius, (first,))
     phase = rng.uniform(0.0, 2 * np.pi / n_vertices, given.count)
@@ -204,9 +222,14 @@ def from_grains(
         grains = as_disks(grains, undissolvable, radius)
     shapes = f"{n_vertices}-gons" + (", the undissolvable as exact disks" if exact else "")
     second = _load(
-        f"loading 2 of 2 ({shapes}, {params.preparation})", grains, first.walls,
-        material, loading, params.loading_steps, first.contacts,
-    )  # fmt: skip
+        f"loading 2 of 2 ({shapes}, {params.preparation})",
+        grains,
+        first.walls,
+        material,
+        loading,
+        params.loading_steps,
+        first.contacts,
+    )
     return Sample(second.grains, second.walls, second.contacts, none, radius, (first, second))
 
 
@@ -259,15 +282,24 @@ def generate(
     loose_height = n_grains * p.loose_factor * (2 * length) ** 2 / width
     centres, height = _place(radius, width, loose_height, rng)
     top_force = p.line_force_factor * material.young_modulus * float((pu * ru).sum()) * width
-    log.info("sample: %d grains%s placed in a loose box of %.3g × %.3g mm, top force %.3g N",
-             n_grains, f" ({n_d} dissolvable)" if n_d else "", 1e3 * width, 1e3 * height,
-             top_force)  # fmt: skip
+    log.info(
+        "sample: %d grains%s placed in a loose box of %.3g × %.3g mm, top force %.3g N",
+        n_grains,
+        f" ({n_d} dissolvable)" if n_d else "",
+        1e3 * width,
+        1e3 * height,
+        top_force,
+    )
     walls = oedometer(0.0, width, 0.0, height, top_force)
     loadings = 2 if discretise else 1
     first = _load(
-        f"loading 1 of {loadings} (disks, {p.preparation})", disks(centres, radius, sigma, kind),
-        walls, material, loading, p.loading_steps,
-    )  # fmt: skip
+        f"loading 1 of {loadings} (disks, {p.preparation})",
+        disks(centres, radius, sigma, kind),
+        walls,
+        material,
+        loading,
+        p.loading_steps,
+    )
     if not discretise:
         return Sample(first.grains, first.walls, first.contacts, is_square, size, (first,))
     pos = first.grains.position
@@ -284,8 +316,12 @@ def generate(
     shapes = f"{n_vertices}-gons" + (" and squares" if square else "")
     shapes += ", the undissolvable as exact disks" if exact else ""
     second = _load(
-        f"loading 2 of 2 ({shapes}, {p.preparation})", grains, first.walls, material, loading,
-        p.loading_steps, first.contacts,
-    )  # fmt: skip
+        f"loading 2 of 2 ({shapes}, {p.preparation})",
+        grains,
+        first.walls,
+        material,
+        loading,
+        p.loading_steps,
+        first.contacts,
+    )
     return Sample(second.grains, second.walls, second.contacts, is_square, size, (first, second))
-

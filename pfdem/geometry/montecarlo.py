@@ -100,8 +100,9 @@ def monte_carlo(
         centre=r.reshape(lead + (2,)),
         inertia=(scale * sq.mean(axis=1)).reshape(lead),
         mass_se=(scale * se(chi)).reshape(lead),
-        centre_se=(np.stack([se(dev[..., 0]), se(dev[..., 1])], axis=1) / mean_chi[:, None])
-        .reshape(lead + (2,)),
+        centre_se=(
+            np.stack([se(dev[..., 0]), se(dev[..., 1])], axis=1) / mean_chi[:, None]
+        ).reshape(lead + (2,)),
         inertia_se=(scale * se(sq)).reshape(lead),
         n_points=n_points,
     )

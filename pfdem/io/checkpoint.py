@@ -90,8 +90,9 @@ def _check_arrays(cls: type, prefix: str, values: dict[str, Any]) -> None:
     """Every documented array member of one ``cls`` instance has its kind, dimensions and
     fixed sizes, and the members naming one size agree on it (the most common value among
     them is the size)."""
-    documented = {n: spec for n, spec in _documented(cls).items()
-                  if isinstance(values.get(n), np.ndarray)}  # fmt: skip
+    documented = {
+        n: spec for n, spec in _documented(cls).items() if isinstance(values.get(n), np.ndarray)
+    }
     sizes: dict[str, Counter] = {}
     for name, (dims, kind) in documented.items():
         array = values[name]
@@ -110,8 +111,10 @@ def _check_arrays(cls: type, prefix: str, values: dict[str, Any]) -> None:
         want = tuple(size.get(d, d) for d in dims)
         if shape == want:
             continue
-        message = (f"checkpoint member '{prefix}{name}' has shape {_shape(shape)}, expected "
-                   f"{_shape(want)} = {_shape(dims)}")  # fmt: skip
+        message = (
+            f"checkpoint member '{prefix}{name}' has shape {_shape(shape)}, expected "
+            f"{_shape(want)} = {_shape(dims)}"
+        )
         if len(shape) == len(dims) and all(
             n == w for n, w, d in zip(shape, want, dims, strict=True) if isinstance(d, int)
         ):
@@ -175,8 +178,9 @@ def load(path: str | Path, cls: type) -> tuple[Any, dict[str, str]]:
     archive = _open(Path(path))
     with archive:
         members = _Members(archive)
-        meta = {k.removeprefix("meta."): str(members[k]) for k in archive.files
-                if k.startswith("meta.")}  # fmt: skip
+        meta = {
+            k.removeprefix("meta."): str(members[k]) for k in archive.files if k.startswith("meta.")
+        }
         return _build(cls, "state.", members), meta
 
 
@@ -184,8 +188,9 @@ def metadata(path: str | Path) -> dict[str, str]:
     """The string metadata of a checkpoint, without reading its state."""
     archive = _open(Path(path))
     with archive:
-        return {k.removeprefix("meta."): str(archive[k]) for k in archive.files
-                if k.startswith("meta.")}  # fmt: skip
+        return {
+            k.removeprefix("meta."): str(archive[k]) for k in archive.files if k.startswith("meta.")
+        }
 
 
 def _open(path: Path):

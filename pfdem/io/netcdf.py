@@ -216,9 +216,14 @@ def _variable(
     if v.dims[-2:] == (Y, X):  # one chunk per lattice picture
         chunks = [1] * (len(v.dims) - 2) + list(shape[-2:])
     out = nc.createVariable(
-        name, v.dtype, v.dims, fill_value=fill, zlib=big, complevel=4 if big else None,
+        name,
+        v.dtype,
+        v.dims,
+        fill_value=fill,
+        zlib=big,
+        complevel=4 if big else None,
         chunksizes=chunks,
-    )  # fmt: skip
+    )
     out.setncatts(_attrs(name))
     if coordinates:
         out.coordinates = coordinates
@@ -361,9 +366,14 @@ def open_runs(paths: Sequence[str | Path]) -> xr.Dataset:
         )
     try:
         return xr.open_mfdataset(
-            paths, combine="nested", concat_dim="run", join="outer", engine="netcdf4",
-            preprocess=_parameters_as_coordinates, combine_attrs="drop_conflicts",
-        )  # fmt: skip
+            paths,
+            combine="nested",
+            concat_dim="run",
+            join="outer",
+            engine="netcdf4",
+            preprocess=_parameters_as_coordinates,
+            combine_attrs="drop_conflicts",
+        )
     except ValueError as err:
         raise ValueError(
             f"cannot open {len(paths)} runs as one dataset: {str(err).splitlines()[0]}"
@@ -381,8 +391,7 @@ def inspect_run(path: str | Path) -> Iterator[xr.Dataset]:
     if not path.is_file():
         raise FileNotFoundError(f"no run file at {path}")
     try:
-        ds = _patiently(lambda: xr.open_dataset(path, engine="netcdf4", cache=False),
-                        READ_PATIENCE)
+        ds = _patiently(lambda: xr.open_dataset(path, engine="netcdf4", cache=False), READ_PATIENCE)
     except (OSError, ValueError):
         hint = "; it is a checkpoint: name its run file" if path.name.endswith(".ckpt.npz") else ""
         raise ValueError(f"{path} is not a netCDF file pfdem can read{hint}") from None

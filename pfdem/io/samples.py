@@ -25,8 +25,12 @@ from pfdem.config import ConfigError
 from pfdem.geometry import polygon
 from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Given
 
-KINDS = {"0": UNDISSOLVABLE, "1": DISSOLVABLE, "undissolvable": UNDISSOLVABLE,
-         "dissolvable": DISSOLVABLE}  # fmt: skip
+KINDS = {
+    "0": UNDISSOLVABLE,
+    "1": DISSOLVABLE,
+    "undissolvable": UNDISSOLVABLE,
+    "dissolvable": DISSOLVABLE,
+}
 DISKS = ("x", "y", "radius", "kind")
 POLYGONS = ("grain", "x", "y", "kind")
 
@@ -53,15 +57,18 @@ def read(path: str | Path) -> Given:
     elif set(POLYGONS) <= set(columns):
         layout = POLYGONS
     else:
-        raise ConfigError(f"{where} needs the columns {', '.join(DISKS)} (disks) or "
-                          f"{', '.join(POLYGONS)} (polygons); it has {', '.join(columns)}")
+        raise ConfigError(
+            f"{where} needs the columns {', '.join(DISKS)} (disks) or "
+            f"{', '.join(POLYGONS)} (polygons); it has {', '.join(columns)}"
+        )
     if table.empty:
         raise ConfigError(f"{where} holds no grain")
     kind_text = table["kind"].str.strip().str.lower()
     unknown = sorted(set(kind_text) - set(KINDS))
     if unknown:
-        raise ConfigError(f"{where}: unknown kind {unknown[0]!r}; use 0/1 or "
-                          "undissolvable/dissolvable")  # fmt: skip
+        raise ConfigError(
+            f"{where}: unknown kind {unknown[0]!r}; use 0/1 or undissolvable/dissolvable"
+        )
     kind = kind_text.map(KINDS).to_numpy(int)
     numbers = [c for c in layout if c != "kind"]
     try:
@@ -81,8 +88,10 @@ def _polygons(where: str, values: np.ndarray, kind: np.ndarray) -> Given:
     grain = values[:, 0]
     ids, counts = np.unique(grain, return_counts=True)
     if len(set(counts)) != 1:
-        raise ConfigError(f"{where}: every grain needs the same number of vertices; they have "
-                          f"{counts.min()} to {counts.max()}")  # fmt: skip
+        raise ConfigError(
+            f"{where}: every grain needs the same number of vertices; they have "
+            f"{counts.min()} to {counts.max()}"
+        )
     if counts[0] < 3:
         raise ConfigError(f"{where}: a polygon needs at least 3 vertices")
     order = np.argsort(grain, kind="stable")

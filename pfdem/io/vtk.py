@@ -135,8 +135,9 @@ def fields_mesh(run: xr.Dataset, s: int) -> meshio.Mesh | None:
     }
     if "solute" in run:
         data["solute"] = run["solute"][s].values.astype(float).ravel()
-    return _meshio().Mesh(_xyz(np.column_stack([gx.ravel(), gy.ravel()])), [("quad", quads)],
-                       point_data=data)  # fmt: skip
+    return _meshio().Mesh(
+        _xyz(np.column_stack([gx.ravel(), gy.ravel()])), [("quad", quads)], point_data=data
+    )
 
 
 def snapshot_times(run: xr.Dataset) -> np.ndarray:
@@ -146,8 +147,12 @@ def snapshot_times(run: xr.Dataset) -> np.ndarray:
     return run["snapshot_iteration"].values.astype(float)
 
 
-MESHES = {"grains": grains_mesh, "contacts": contacts_mesh, "walls": walls_mesh,
-          "fields": fields_mesh}  # fmt: skip
+MESHES = {
+    "grains": grains_mesh,
+    "contacts": contacts_mesh,
+    "walls": walls_mesh,
+    "fields": fields_mesh,
+}
 
 
 def export(run_path: str | Path, folder: str | Path) -> Path:
@@ -171,10 +176,18 @@ def export(run_path: str | Path, folder: str | Path) -> Path:
                 if mesh is None:
                     continue
                 file = f"{stem}_{name}_{s:05d}.vtu"
-                meshio.write(folder / file, mesh, file_format="vtu", binary=True,
-                             compression="zlib")  # fmt: skip
-                ET.SubElement(datasets, "DataSet", timestep=repr(float(t)), group="",
-                              part=str(part), name=name, file=file)  # fmt: skip
+                meshio.write(
+                    folder / file, mesh, file_format="vtu", binary=True, compression="zlib"
+                )
+                ET.SubElement(
+                    datasets,
+                    "DataSet",
+                    timestep=repr(float(t)),
+                    group="",
+                    part=str(part),
+                    name=name,
+                    file=file,
+                )
     pvd = folder / f"{stem}.pvd"
     ET.indent(collection)
     ET.ElementTree(collection).write(pvd, xml_declaration=True, encoding="utf-8")

@@ -117,8 +117,9 @@ def _overlap_state(iteration: int, config: Config) -> State:
     p = config.case_params
     n, delta = divmod(iteration, len(p.overlaps))
     rng = np.random.default_rng([config.run.seed, iteration])
-    test = overlap_study.overlap_test(p.overlap_vertices[n], p.overlaps[delta], _radius(p), rng,
-                                      p.rotations)  # fmt: skip
+    test = overlap_study.overlap_test(
+        p.overlap_vertices[n], p.overlaps[delta], _radius(p), rng, p.rotations
+    )
     return State(iteration, max(p.overlap_vertices), test, None)
 
 

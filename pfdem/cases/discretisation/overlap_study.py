@@ -41,10 +41,14 @@ def overlap_test(
     r, delta = radius, overlap * radius
     x = SPACING * r * np.arange(k)
     half = r - 0.5 * delta
-    centres = np.concatenate([
-        np.stack([np.stack([x - half, x + half], axis=1).ravel(), np.full(2 * k, SPACING * r)], 1),
-        np.stack([x, np.full(k, r - delta)], axis=1),
-    ])  # fmt: skip
+    centres = np.concatenate(
+        [
+            np.stack(
+                [np.stack([x - half, x + half], axis=1).ravel(), np.full(2 * k, SPACING * r)], 1
+            ),
+            np.stack([x, np.full(k, r - delta)], axis=1),
+        ]
+    )
     phase = rng.uniform(0.0, 2 * np.pi / n_vertices, 3 * k)
     outline = polygon.disk(np.full(3 * k, r), n_vertices, phase) + centres[:, None, :]
     grains = dem.polygons(outline, np.ones(3 * k), np.full(3 * k, UNDISSOLVABLE))

@@ -38,8 +38,20 @@ def loaded_disks(config: Config, rng: np.random.Generator) -> Loading:
     """The loaded disk sample (:func:`pfdem.dem.sample.generate`), before any n-gon."""
     made = oedometer.build_sample(config, config.case_params.sample, rng, discretise=False)
     y0, y1 = box(made.walls)[2:]
-    return Loading(0, made.grains, made.walls, made.contacts, made.grains, made.walls, y1 - y0,
-                   0, 0.0, 0.0, 0.0, False)  # fmt: skip
+    return Loading(
+        0,
+        made.grains,
+        made.walls,
+        made.contacts,
+        made.grains,
+        made.walls,
+        y1 - y0,
+        0,
+        0.0,
+        0.0,
+        0.0,
+        False,
+    )
 
 
 def discretised(loading: Loading, n_vertices: int, rng: np.random.Generator) -> Loading:
@@ -49,22 +61,36 @@ def discretised(loading: Loading, n_vertices: int, rng: np.random.Generator) -> 
     outline = polygon.disk(disks.radius, n_vertices, phase) + disks.position[:, None, :]
     grains = dem.polygons(outline, disks.density, disks.kind, disks.ident)
     return dataclasses.replace(
-        loading, n_vertices=n_vertices, grains=grains, walls=loading.disk_walls,
-        contacts=Contacts.empty(), steps=0,
-    )  # fmt: skip
+        loading,
+        n_vertices=n_vertices,
+        grains=grains,
+        walls=loading.disk_walls,
+        contacts=Contacts.empty(),
+        steps=0,
+    )
 
 
 def advance(loading: Loading, config: Config) -> Loading:
     """The next ``trace_every`` DEM steps of the loading, E_k and E_el at their end."""
     stage = dem.run(
-        loading.grains, loading.walls, loading.contacts, config.material, config.dem,
+        loading.grains,
+        loading.walls,
+        loading.contacts,
+        config.material,
+        config.dem,
         config.case_params.trace_every,
-    )  # fmt: skip
+    )
     return dataclasses.replace(
-        loading, grains=stage.grains, walls=stage.walls, contacts=stage.contacts,
-        steps=loading.steps + stage.steps, dt=stage.dt, kinetic=float(stage.trace.kinetic[-1]),
-        elastic=float(stage.trace.elastic[-1]), converged=stage.converged,
-    )  # fmt: skip
+        loading,
+        grains=stage.grains,
+        walls=stage.walls,
+        contacts=stage.contacts,
+        steps=loading.steps + stage.steps,
+        dt=stage.dt,
+        kinetic=float(stage.trace.kinetic[-1]),
+        elastic=float(stage.trace.elastic[-1]),
+        converged=stage.converged,
+    )
 
 
 def record(s: Loading) -> dict[str, float]:

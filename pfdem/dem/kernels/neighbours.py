@@ -73,10 +73,19 @@ def build_pairs(pos, bound, skin, limit, old):
         key = np.sort(np.array(keys, dtype=np.int64))
     p = key.shape[0]
     new = PairState(
-        key // g, key % g, np.zeros(p), np.zeros((p, 2)), -np.ones(p, np.int64),
-        -np.ones(p, np.int64), np.zeros(p, np.int64), np.zeros(p), -np.ones(p, np.int64),
-        np.zeros(p), np.zeros(p), np.zeros((p, 2)),
-    )  # fmt: skip
+        key // g,
+        key % g,
+        np.zeros(p),
+        np.zeros((p, 2)),
+        -np.ones(p, np.int64),
+        -np.ones(p, np.int64),
+        np.zeros(p, np.int64),
+        np.zeros(p),
+        -np.ones(p, np.int64),
+        np.zeros(p),
+        np.zeros(p),
+        np.zeros((p, 2)),
+    )
     # the history of the pairs that stay, found by walking both sorted lists
     old_key = old.first * g + old.second
     kept_old, kept_new = np.empty(old_key.shape[0], np.int64), np.empty(old_key.shape[0], np.int64)

@@ -211,9 +211,29 @@ def _plane_normal(enorm, i, j, of_j, e, cr, sr):
 # inlined into its callers: a call with three array arguments cost ~20 % of the 80-gon step
 @inlined
 def polygon_pair(
-    shape, enorm, corner, work, i, j, pix, piy, ci, si, pjx, pjy, cj, sj, nx, ny, ka, kb, win, gap,
-    tau, wide,
-):  # fmt: skip
+    shape,
+    enorm,
+    corner,
+    work,
+    i,
+    j,
+    pix,
+    piy,
+    ci,
+    si,
+    pjx,
+    pjy,
+    cj,
+    sj,
+    nx,
+    ny,
+    ka,
+    kb,
+    win,
+    gap,
+    tau,
+    wide,
+):
     """Common-plane contact of polygons i and j from the trial normal n (i towards j).
 
     Returns (δ, n_x, n_y, P_x, P_y, ka, kb, s, σ², win, gap): overlap, unit normal, contact

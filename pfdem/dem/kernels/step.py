@@ -37,11 +37,37 @@ def _apart(p, active, spring, overlap, normal_force, kept_plane):
 # which made the step 3.5 times slower when the records reached the loop bodies.
 @inlined
 def _pair(
-    p, params, shape, edge_normal, corner, facet, sharp, tag,
-    radius, bounding_radius, mass, position, velocity, spin, cos_a, sin_a,
-    first, second, spring, normal, support_first, support_second, active, overlap,
-    kept_plane, kept_gap, normal_force, point, work, out,
-):  # fmt: skip
+    p,
+    params,
+    shape,
+    edge_normal,
+    corner,
+    facet,
+    sharp,
+    tag,
+    radius,
+    bounding_radius,
+    mass,
+    position,
+    velocity,
+    spin,
+    cos_a,
+    sin_a,
+    first,
+    second,
+    spring,
+    normal,
+    support_first,
+    support_second,
+    active,
+    overlap,
+    kept_plane,
+    kept_gap,
+    normal_force,
+    point,
+    work,
+    out,
+):
     """Contact and force of grain pair p, with the arrays of :class:`Outline`, :class:`Body`,
     :class:`Motion` and :class:`PairState`: updates the pair's state and writes what it adds
     to the grains to ``out[p]``: force on j (x, y), torque on j and on i (before the rocking
@@ -90,15 +116,46 @@ def _pair(
             move = abs(vel[j, 0] - vel[i, 0]) + abs(vel[j, 1] - vel[i, 1])
             move += 2.0 * (abs(spin[i]) + abs(spin[j])) * rb
             kept_gap[p] -= 2.0 * move * dt
-        tau = max(params.contact_smoothing * rstar,
-                  params.overlap_smoothing * max(facet[i], facet[j]) * overlap[p])  # fmt: skip
-        (delta, nx, ny, px, py, support_first[p], support_second[p], scale, spread,
-         kept_plane[p], kept_gap[p]) = polygon_pair(
-            shape, edge_normal, corner, work, i, j, pos[i, 0], pos[i, 1], cos_a[i], sin_a[i],
-            pos[j, 0], pos[j, 1], cos_a[j], sin_a[j], tx, ty,
-            support_first[p], support_second[p], kept_plane[p], kept_gap[p], tau,
+        tau = max(
+            params.contact_smoothing * rstar,
+            params.overlap_smoothing * max(facet[i], facet[j]) * overlap[p],
+        )
+        (
+            delta,
+            nx,
+            ny,
+            px,
+            py,
+            support_first[p],
+            support_second[p],
+            scale,
+            spread,
+            kept_plane[p],
+            kept_gap[p],
+        ) = polygon_pair(
+            shape,
+            edge_normal,
+            corner,
+            work,
+            i,
+            j,
+            pos[i, 0],
+            pos[i, 1],
+            cos_a[i],
+            sin_a[i],
+            pos[j, 0],
+            pos[j, 1],
+            cos_a[j],
+            sin_a[j],
+            tx,
+            ty,
+            support_first[p],
+            support_second[p],
+            kept_plane[p],
+            kept_gap[p],
+            tau,
             sharp[i] or sharp[j],
-        )  # fmt: skip
+        )
     if delta <= 0.0:
         _apart(p, active, spring, overlap, normal_force, kept_plane)
         normal[p, 0], normal[p, 1] = nx, ny
@@ -111,10 +168,18 @@ def _pair(
     vy = vel[j, 1] + spin[j] * rjx - vel[i, 1] - spin[i] * rix
     mstar = mass[i] * mass[j] / (mass[i] + mass[j])
     fn, ft, fs_t, en = contact_law(
-        delta, rstar, mstar, params.young_grain_grain, params.shear_grain_grain,
-        params.friction_grain_grain, params.damping,
-        vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
-    )  # fmt: skip
+        delta,
+        rstar,
+        mstar,
+        params.young_grain_grain,
+        params.shear_grain_grain,
+        params.friction_grain_grain,
+        params.damping,
+        vx * nx + vy * ny,
+        -vx * ny + vy * nx,
+        fs_t,
+        dt,
+    )
     fn *= scale
     fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
     rock = 0.0
@@ -147,24 +212,64 @@ def _pairs(params, outline, body, motion, cos_a, sin_a, pairs, works, out):
     first, second, spring, normal = pairs.first, pairs.second, pairs.spring, pairs.normal
     support_first, support_second = pairs.support_first, pairs.support_second
     active, overlap, kept_plane, kept_gap = (
-        pairs.active, pairs.overlap, pairs.kept_plane, pairs.kept_gap
-    )  # fmt: skip
+        pairs.active,
+        pairs.overlap,
+        pairs.kept_plane,
+        pairs.kept_gap,
+    )
     normal_force, point = pairs.normal_force, pairs.point
     npair = first.shape[0]
     for c in prange(CHUNKS):
         for p in range(c * npair // CHUNKS, (c + 1) * npair // CHUNKS):
             _pair(
-                p, params, shape, edge_normal, corner, facet, sharp, tag,
-                radius, bounding_radius, mass, position, velocity, spin, cos_a, sin_a,
-                first, second, spring, normal, support_first, support_second, active, overlap,
-                kept_plane, kept_gap, normal_force, point, works[c], out,
-            )  # fmt: skip
+                p,
+                params,
+                shape,
+                edge_normal,
+                corner,
+                facet,
+                sharp,
+                tag,
+                radius,
+                bounding_radius,
+                mass,
+                position,
+                velocity,
+                spin,
+                cos_a,
+                sin_a,
+                first,
+                second,
+                spring,
+                normal,
+                support_first,
+                support_second,
+                active,
+                overlap,
+                kept_plane,
+                kept_gap,
+                normal_force,
+                point,
+                works[c],
+                out,
+            )
 
 
 @parallel
 def _walls(
-    params, outline, body, motion, cos_a, sin_a, boundary, walls, force, torque, works, wout,
-):  # fmt: skip
+    params,
+    outline,
+    body,
+    motion,
+    cos_a,
+    sin_a,
+    boundary,
+    walls,
+    force,
+    torque,
+    works,
+    wout,
+):
     """:func:`_walls_of` for every grain, in parallel over chunks of grains."""
     shape, corner, facet, tag = outline.shape, outline.corner, outline.facet, outline.tag
     radius, bounding_radius, mass = body.radius, body.bounding_radius, body.mass
@@ -176,11 +281,33 @@ def _walls(
     for c in prange(CHUNKS):
         for a in range(c * g // CHUNKS, (c + 1) * g // CHUNKS):
             _walls_of(
-                a, params, shape, corner, facet, tag, radius, bounding_radius, mass,
-                position, velocity, spin, cos_a, sin_a, wall_normal, wall_offset,
-                spring, support, active, overlap, normal_force, point, force, torque,
-                works[c], wout,
-            )  # fmt: skip
+                a,
+                params,
+                shape,
+                corner,
+                facet,
+                tag,
+                radius,
+                bounding_radius,
+                mass,
+                position,
+                velocity,
+                spin,
+                cos_a,
+                sin_a,
+                wall_normal,
+                wall_offset,
+                spring,
+                support,
+                active,
+                overlap,
+                normal_force,
+                point,
+                force,
+                torque,
+                works[c],
+                wout,
+            )
 
 
 @parallel
@@ -236,8 +363,10 @@ def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebu
     wall_active, wall_overlap = walls.active, walls.overlap
     wall_normal_force = walls.normal_force
     kinetic_series, rotational_series, elastic_series = (
-        series.kinetic, series.rotational, series.elastic
-    )  # fmt: skip
+        series.kinetic,
+        series.rotational,
+        series.elastic,
+    )
     wall_force, wall_offset, unbalanced = series.wall_force, series.wall_offset, series.unbalanced
     first, second, active = pairs.first, pairs.second, pairs.active
     force = np.zeros((g, 2))
@@ -289,8 +418,9 @@ def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebu
             contact_force += out[p, 6]
             contact_count += 1
         # ---------------------------------------------------------------- grain–wall
-        _walls(params, outline, body, motion, cos_a, sin_a, boundary, walls, force, torque,
-               works, wout)  # fmt: skip
+        _walls(
+            params, outline, body, motion, cos_a, sin_a, boundary, walls, force, torque, works, wout
+        )
         for w in range(nw):
             wf[w] = 0.0
             s_cnt[w] = 0
@@ -315,8 +445,9 @@ def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebu
         _integrate(params, half_skin2, body, force, torque, motion, grain)
         kinetic, rotation, net_force = 0.0, 0.0, 0.0
         for a in range(g):
-            if not (math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1])
-                    and math.isfinite(ang[a])):  # fmt: skip
+            if not (
+                math.isfinite(pos[a, 0]) and math.isfinite(pos[a, 1]) and math.isfinite(ang[a])
+            ):
                 return NOT_FINITE, step, a, 0, builds, pairs
             net_force += grain[a, 2]
             kinetic += grain[a, 0]
@@ -324,8 +455,10 @@ def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebu
             if grain[a, 3] > 0.0:
                 rebuild = True
         kinetic_series[step], rotational_series[step], elastic_series[step] = (
-            kinetic, rotation, elastic
-        )  # fmt: skip
+            kinetic,
+            rotation,
+            elastic,
+        )
         unbalanced[step] = (
             net_force * contact_count / (g * contact_force) if contact_force > 0.0 else np.inf
         )
@@ -366,11 +499,29 @@ def overlaps(outline, body, motion, boundary, limit):
             delta = radius[disk] - dist
         else:
             delta = polygon_pair(
-                shape, outline.edge_normal, outline.corner, work, i, j,
-                pos[i, 0], pos[i, 1], math.cos(ang[i]), math.sin(ang[i]),
-                pos[j, 0], pos[j, 1], math.cos(ang[j]), math.sin(ang[j]), dx / dist, dy / dist,
-                -1, -1, -1, 0.0, 0.0, True,
-            )[0]  # fmt: skip
+                shape,
+                outline.edge_normal,
+                outline.corner,
+                work,
+                i,
+                j,
+                pos[i, 0],
+                pos[i, 1],
+                math.cos(ang[i]),
+                math.sin(ang[i]),
+                pos[j, 0],
+                pos[j, 1],
+                math.cos(ang[j]),
+                math.sin(ang[j]),
+                dx / dist,
+                dy / dist,
+                -1,
+                -1,
+                -1,
+                0.0,
+                0.0,
+                True,
+            )[0]
         if delta > 0.0:
             over_i.append(i)
             over_j.append(j)

@@ -48,10 +48,33 @@ def _wall_apart(a, w, active, spring, overlap, normal_force):
 
 @inlined
 def _walls_of(
-    a, params, shape, corner, facet, tag, radius, bounding_radius, mass,
-    position, velocity, spin, cos_a, sin_a, wall_normal, wall_offset,
-    spring, support, active, overlap, normal_force, point, force, torque, work, wout,
-):  # fmt: skip
+    a,
+    params,
+    shape,
+    corner,
+    facet,
+    tag,
+    radius,
+    bounding_radius,
+    mass,
+    position,
+    velocity,
+    spin,
+    cos_a,
+    sin_a,
+    wall_normal,
+    wall_offset,
+    spring,
+    support,
+    active,
+    overlap,
+    normal_force,
+    point,
+    force,
+    torque,
+    work,
+    wout,
+):
     """Contacts of grain a with every wall, with the arrays of :class:`Outline`,
     :class:`Body`, :class:`Motion`, :class:`Boundary` (``wall_normal``, ``wall_offset``) and
     :class:`WallState`: updates their state and the grain's force and torque, and writes
@@ -76,8 +99,10 @@ def _walls_of(
             support[a, w] = k
             bx, by = shape[a, k, 0], shape[a, k, 1]
             h = bx * dx + by * dy
-            tau = max(params.contact_smoothing * radius[a],
-                      params.overlap_smoothing * facet[a] * overlap[a, w])  # fmt: skip
+            tau = max(
+                params.contact_smoothing * radius[a],
+                params.overlap_smoothing * facet[a] * overlap[a, w],
+            )
             if tau > 0.0 and _near_top(shape, a, k, dx, dy, h, tau):
                 h, bx, by, spread = _crest(shape, corner, work, a, k, dx, dy, tau)
             delta = wall_offset[w] - (pos[a, 0] * ux + pos[a, 1] * uy) + h
@@ -93,10 +118,18 @@ def _walls_of(
         vx, vy = -(vel[a, 0] - spin[a] * ry), -(vel[a, 1] + spin[a] * rx)
         fs_t = spring[a, w] if active[a, w] else 0.0
         fn, ft, fs_t, en = contact_law(
-            delta, radius[a], mass[a], params.young_grain_wall, params.shear_grain_wall,
-            params.friction_grain_wall, params.damping,
-            vx * nx + vy * ny, -vx * ny + vy * nx, fs_t, dt,
-        )  # fmt: skip
+            delta,
+            radius[a],
+            mass[a],
+            params.young_grain_wall,
+            params.shear_grain_wall,
+            params.friction_grain_wall,
+            params.damping,
+            vx * nx + vy * ny,
+            -vx * ny + vy * nx,
+            fs_t,
+            dt,
+        )
         wout[a, w, 0], wout[a, w, 1] = en, math.sqrt(fn * fn + ft * ft)
         fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
         force[a, 0] -= fx
