@@ -305,18 +305,18 @@ def test_hertz_law_forms_agree_and_follow_from_the_energy():
 def test_hertz_normal_force_and_damping_closed_form():
     """F_n = 4/3 Y* √R* δ^{3/2} − c √(m* 2Y*√(R*δ)) v_n, clipped at zero."""
     ystar, rstar, mstar, delta, c = 3.8e10, 1.75e-4, 2e-7, 1e-6, 0.7
-    fn, ft, _, energy = kernels.contact_law(
-        delta, rstar, mstar, ystar, 1e10, 0.0, 0.0, 0.0, 0.0, 0.0, 1e-8
-    )
+    law = np.array((ystar, 1e10, 0.0, 0.0), dtype=kernels.LAW)[()]
+    fn, ft, _, energy = kernels.contact_law(delta, rstar, mstar, law, 0.0, 0.0, 0.0, 1e-8)
     k = 4 / 3 * ystar * math.sqrt(rstar)
     assert fn == pytest.approx(k * delta**1.5, rel=1e-14)
     assert energy == pytest.approx(0.4 * k * delta**2.5, rel=1e-14)
     assert ft == 0.0
     vn = -0.3
-    fn, *_ = kernels.contact_law(delta, rstar, mstar, ystar, 1e10, 0.0, c, vn, 0.0, 0.0, 1e-8)
+    law["damping"] = c
+    fn, *_ = kernels.contact_law(delta, rstar, mstar, law, vn, 0.0, 0.0, 1e-8)
     sn = 2 * ystar * math.sqrt(rstar * delta)
     assert fn == pytest.approx(k * delta**1.5 - c * math.sqrt(mstar * sn) * vn, rel=1e-14)
-    fn, *_ = kernels.contact_law(delta, rstar, mstar, ystar, 1e10, 0.0, c, 1e3, 0.0, 0.0, 1e-8)
+    fn, *_ = kernels.contact_law(delta, rstar, mstar, law, 1e3, 0.0, 0.0, 1e-8)
     assert fn == 0.0
 
 
@@ -327,12 +327,12 @@ def test_mindlin_tangential_increment_softening_and_coulomb_cap():
     fns = 4 / 3 * ystar * math.sqrt(rstar) * delta**1.5
     kt0 = 8 * gstar * math.sqrt(rstar * delta)
     vt = 1e-6
-    _, ft, fs, _ = kernels.contact_law(delta, rstar, mstar, ystar, gstar, mu, 0.0, 0.0, vt, 0.0, dt)
+    law = np.array((ystar, gstar, mu, 0.0), dtype=kernels.LAW)[()]
+    _, ft, fs, _ = kernels.contact_law(delta, rstar, mstar, law, 0.0, vt, 0.0, dt)
     assert fs == pytest.approx(-kt0 * vt * dt, rel=1e-14) and ft == fs
     half = -0.5 * mu * fns
-    _, _, fs, _ = kernels.contact_law(delta, rstar, mstar, ystar, gstar, mu, 0.0, 0.0, vt, half, dt)
+    _, _, fs, _ = kernels.contact_law(delta, rstar, mstar, law, 0.0, vt, half, dt)
     assert fs - half == pytest.approx(-kt0 * 0.5 ** (1 / 3) * vt * dt, rel=1e-12)
-    _, ft, fs, _ = kernels.contact_law(
-        delta, rstar, mstar, ystar, gstar, mu, 0.7, 0.0, 10.0, half, dt
-    )
+    law["damping"] = 0.7
+    _, ft, fs, _ = kernels.contact_law(delta, rstar, mstar, law, 0.0, 10.0, half, dt)
     assert ft == pytest.approx(-mu * fns, rel=1e-14) and fs == ft

@@ -12,7 +12,7 @@ import pytest
 from pfdem import dem
 from pfdem.config import DEMParams, MaterialParams, SampleParams
 from pfdem.dem import engine, kernels, sample
-from pfdem.dem.laws import effective_moduli
+from pfdem.dem.laws import damping_coefficient, effective_moduli
 from pfdem.geometry import polygon
 from pfdem.state import Contacts, Walls
 
@@ -372,7 +372,19 @@ def test_a_concave_outline_is_refused_naming_the_grain():
     for outline, ok in ((polygon.resample(np.vstack([ell, ell[:1]]), 40), False), (noisy, True)):
         g = dem.polygons(outline[None] - outline.mean(axis=0), SIGMA, [0])
         if ok:
-            dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+            dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 1)
         else:
             with pytest.raises(dem.DEMError, match=r"^grain 0 \(index 0\) is not convex"):
-                dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+                dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 1)
+
+
+def test_contact_laws_take_each_kind_of_contact_its_own_constants():
+    """Grain–grain: Y*, G* of two grains and μ_gg; grain–wall: of a grain and a rigid wall and
+    μ_gw; both the damping calibrated for the restitution (pfdem.dem.laws)."""
+    params = DEMParams(friction_grain_grain=0.3, friction_grain_wall=0.2, restitution=0.5)
+    laws = engine.contact_laws(MAT, params)
+    ygg, ggg, ygw, ggw = effective_moduli(MAT)
+    damping = damping_coefficient(0.5)
+    assert laws[kernels.GRAIN_GRAIN].item() == (ygg, ggg, 0.3, damping)
+    assert laws[kernels.GRAIN_WALL].item() == (ygw, ggw, 0.2, damping)
+    assert ygw == 2.0 * ygg  # a rigid wall: 1/Y* of one grain

@@ -202,6 +202,18 @@ def _longest_face(shape: np.ndarray, turning: np.ndarray) -> np.ndarray:
     return longest
 
 
+def contact_laws(material: MaterialParams, dem: DEMParams) -> np.ndarray:
+    """The constants of the grain–grain and grain–wall contact laws, (2,) of
+    :data:`kernels.LAW` (rows ``kernels.GRAIN_GRAIN``, ``kernels.GRAIN_WALL``): a constant of
+    the law is a field of ``LAW`` and its values here, nowhere else."""
+    ygg, ggg, ygw, ggw = effective_moduli(material)
+    damping = damping_coefficient(dem.restitution)
+    laws = np.zeros(2, dtype=kernels.LAW)
+    laws[kernels.GRAIN_GRAIN] = (ygg, ggg, dem.friction_grain_grain, damping)
+    laws[kernels.GRAIN_WALL] = (ygw, ggw, dem.friction_grain_wall, damping)
+    return laws
+
+
 class _Work:
     """The records of one stage that the kernels advance in place (the only mutable object of
     the DEM)."""
@@ -209,18 +221,11 @@ class _Work:
     def __init__(self, grains, walls, contacts, material, dem, dt):
         g, w = grains.count, walls.offset.shape[0]
         self.grains, self.walls = grains, walls
-        ygg, ggg, ygw, ggw = effective_moduli(material)
         r_mean = float(grains.radius.mean())
         skin = float(dem.skin * r_mean)
         self.params = kernels.Params(
             dt=float(dt),
-            young_grain_grain=float(ygg),
-            shear_grain_grain=float(ggg),
-            young_grain_wall=float(ygw),
-            shear_grain_wall=float(ggw),
-            friction_grain_grain=float(dem.friction_grain_grain),
-            friction_grain_wall=float(dem.friction_grain_wall),
-            damping=float(damping_coefficient(dem.restitution)),
+            laws=contact_laws(material, dem),
             gravity_x=float(dem.gravity[0]),
             gravity_y=float(dem.gravity[1]),
             skin=skin,

@@ -56,6 +56,9 @@ from pfdem.dem.kernels.law import (
 from pfdem.dem.kernels.neighbours import CELLS_PER_GRAIN, build_pairs
 from pfdem.dem.kernels.polygons import SHARP_TURN, polygon_pair
 from pfdem.dem.kernels.records import (
+    GRAIN_GRAIN,
+    GRAIN_WALL,
+    LAW,
     NOT_FINITE,
     OK,
     TOO_MANY_PAIRS,
@@ -71,6 +74,9 @@ from pfdem.dem.kernels.records import (
 from pfdem.dem.kernels.step import CHUNKS, advance, overlaps
 
 __all__ = [
+    "GRAIN_GRAIN",
+    "GRAIN_WALL",
+    "LAW",
     "CELLS_PER_GRAIN",
     "CHUNKS",
     "NOT_FINITE",

@@ -55,8 +55,9 @@ def hertz_contact(ystar, rstar, delta):
 
 
 @compiled
-def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
-    """Hertz–Mindlin force of one contact; returns (F_n, F_t, new spring F_t, energy).
+def contact_law(delta, rstar, mstar, law, vn, vt, fs_t, dt):
+    """Hertz–Mindlin force of one contact of the constants ``law`` (a row of
+    :data:`~pfdem.dem.kernels.records.LAW`); returns (F_n, F_t, new spring F_t, energy).
 
     F_n = k δ^{3/2} − c √(m* S_n) v_n, no tension; tangential spring increment −k_t v_t dt
     with the Mindlin–Deresiewicz softening k_t = k_t0 (1 − |F_t|/(μ F_n,s))^{1/3} while
@@ -64,6 +65,7 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
     unloading), damping −c √(m* k_t) v_t, and the Coulomb cap |F_t| ≤ μ F_n,s which also
     resets the spring. v_n, v_t: velocity of j's contact point relative to i's along n, t.
     """
+    ystar, gstar, mu, damp = law.young, law.shear, law.friction, law.damping
     sq, fns, sn, energy = hertz_contact(ystar, rstar, delta)
     fn = fns - damp * math.sqrt(mstar * sn) * vn
     if fn < 0.0:
@@ -87,9 +89,9 @@ def contact_law(delta, rstar, mstar, ystar, gstar, mu, damp, vn, vt, fs_t, dt):
 
 
 @compiled
-def _rocking(delta, rstar, mstar, ystar, damp, spread):
+def _rocking(delta, rstar, mstar, law, spread):
     """Damping torque per unit relative spin (N·m·s) of a force shared by points of variance
     ``spread`` (m²) across n: the normal damping c √(m* S_n) of each point, summed, brakes
     their relative normal motion, which a single point would not see."""
     # m*·S_n: S_n is linear in Y*, so it is the S_n of the modulus m*·Y*
-    return damp * math.sqrt(hertz_contact(mstar * ystar, rstar, delta)[2]) * spread
+    return law.damping * math.sqrt(hertz_contact(mstar * law.young, rstar, delta)[2]) * spread

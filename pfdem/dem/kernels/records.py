@@ -11,18 +11,25 @@ from typing import NamedTuple
 
 import numpy as np
 
+# The constants of the contact law of one kind of contact, SI: a row of Params.laws, which
+# pfdem.dem.engine.contact_laws fills and the law reads by name (law.young). A structured row,
+# not a named tuple: numba passes no tuple of floats into a prange body.
+LAW = np.dtype(
+    [
+        ("young", np.float64),  # Pa, Y*
+        ("shear", np.float64),  # Pa, G*
+        ("friction", np.float64),  # 1, μ
+        ("damping", np.float64),  # 1, c of the normal and tangential damping (pfdem.dem.laws)
+    ]
+)
+GRAIN_GRAIN, GRAIN_WALL = 0, 1  # the rows of Params.laws
+
 
 class Params(NamedTuple):
     """Constants of one stage, SI (:class:`pfdem.dem.engine._Work` fills them)."""
 
     dt: float  # s, time step
-    young_grain_grain: float  # Pa, Y* of two grains
-    shear_grain_grain: float  # Pa, G* of two grains
-    young_grain_wall: float  # Pa, Y* of a grain and a rigid wall
-    shear_grain_wall: float  # Pa, G* of a grain and a rigid wall
-    friction_grain_grain: float  # 1, μ of two grains
-    friction_grain_wall: float  # 1, μ of a grain and a wall
-    damping: float  # 1, c of the normal and tangential damping (pfdem.dem.laws)
+    laws: np.ndarray  # (2,) LAW, the laws of grain–grain and grain–wall contacts
     gravity_x: float  # m/s²
     gravity_y: float  # m/s²
     skin: float  # m, Verlet skin between bounding circles

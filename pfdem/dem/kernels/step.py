@@ -21,7 +21,14 @@ from pfdem.dem.kernels.jit import compiled, inlined, parallel
 from pfdem.dem.kernels.law import _rocking, contact_law, hertz_constant
 from pfdem.dem.kernels.neighbours import build_pairs
 from pfdem.dem.kernels.polygons import _support, polygon_pair
-from pfdem.dem.kernels.records import NOT_FINITE, OK, TOO_MANY_PAIRS, PairState
+from pfdem.dem.kernels.records import (
+    GRAIN_GRAIN,
+    GRAIN_WALL,
+    NOT_FINITE,
+    OK,
+    TOO_MANY_PAIRS,
+    PairState,
+)
 from pfdem.dem.kernels.walls import _servo, _walls_of
 from pfdem.state import DISK
 
@@ -171,10 +178,7 @@ def _pair(
         delta,
         rstar,
         mstar,
-        params.young_grain_grain,
-        params.shear_grain_grain,
-        params.friction_grain_grain,
-        params.damping,
+        params.laws[GRAIN_GRAIN],
         vx * nx + vy * ny,
         -vx * ny + vy * nx,
         fs_t,
@@ -184,7 +188,7 @@ def _pair(
     fx, fy = fn * nx - ft * ny, fn * ny + ft * nx
     rock = 0.0
     if spread > 0.0:  # the rocking of the points the force is shared by
-        rock = _rocking(delta, rstar, mstar, params.young_grain_grain, params.damping, spread)
+        rock = _rocking(delta, rstar, mstar, params.laws[GRAIN_GRAIN], spread)
         rock *= spin[j] - spin[i]
     out[p, 0], out[p, 1] = fx, fy
     out[p, 2], out[p, 3] = rjx * fy - rjy * fx, rix * fy - riy * fx
@@ -434,7 +438,7 @@ def advance(n_steps, params, outline, body, motion, boundary, pairs, walls, rebu
                 wf[w] += wall_normal_force[a, w]
                 if controlled[w]:
                     s_del[w, s_cnt[w]] = wall_overlap[a, w]
-                    s_k[w, s_cnt[w]] = hertz_constant(params.young_grain_wall, radius[a])
+                    s_k[w, s_cnt[w]] = hertz_constant(params.laws[GRAIN_WALL].young, radius[a])
                     s_cnt[w] += 1
         # ---------------------------------------------------------------- servo, integration
         for w in range(nw):

@@ -14,6 +14,7 @@ from pfdem.dem.kernels.algebra import against, place
 from pfdem.dem.kernels.jit import compiled, inlined
 from pfdem.dem.kernels.law import _rocking, contact_law, hertz_force, hertz_stiffness
 from pfdem.dem.kernels.polygons import _crest, _near_top, _support
+from pfdem.dem.kernels.records import GRAIN_WALL
 from pfdem.state import DISK
 
 
@@ -121,10 +122,7 @@ def _walls_of(
             delta,
             radius[a],
             mass[a],
-            params.young_grain_wall,
-            params.shear_grain_wall,
-            params.friction_grain_wall,
-            params.damping,
+            params.laws[GRAIN_WALL],
             vx * nx + vy * ny,
             -vx * ny + vy * nx,
             fs_t,
@@ -136,9 +134,7 @@ def _walls_of(
         force[a, 1] -= fy
         torque[a] -= rx * fy - ry * fx
         if spread > 0.0:
-            rock = _rocking(
-                delta, radius[a], mass[a], params.young_grain_wall, params.damping, spread
-            )
+            rock = _rocking(delta, radius[a], mass[a], params.laws[GRAIN_WALL], spread)
             torque[a] -= rock * spin[a]
         active[a, w], spring[a, w], overlap[a, w], normal_force[a, w] = 1, fs_t, delta, fn
         point[a, w, 0], point[a, w, 1] = px, py
