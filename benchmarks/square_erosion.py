@@ -44,18 +44,18 @@ def erode(tilt_fraction: float, extraction: str, vertices: int, params: PhaseFie
     a0 = float(polygon.area(shape)[0])
     depth = SIZE_STEP * np.sqrt(a0 / np.pi)
     ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), params)
-    e = acid.tilt(params, tilt_fraction)
-    gain, centre, iterations, interior, ratios = 1.0, np.zeros(2), 0, 1.0, []
+    control = acid.Control(acid.tilt(params, tilt_fraction), depth, extraction=extraction)
+    centre, iterations, interior, ratios = np.zeros(2), 0, 1.0, []
     started = time.perf_counter()
     while polygon.area(shape)[0] > LEFT * a0:
         before = np.sqrt(polygon.area(shape)[0] / np.pi)
-        d = acid.dissolve(shape, ctx, params, e, depth, gain, extraction=extraction)
+        d = acid.dissolve(shape, ctx, params, control)
         if d.gone[0]:
             raise RuntimeError("the square vanished")
         shape, centre = d.shape, centre + d.shift[0]
         achieved = before - np.sqrt(d.area[0] / np.pi)
         ratios.append(achieved / depth)
-        gain = acid.next_gain(gain, depth, achieved)
+        control = control.corrected(achieved)
         interior = min(interior, d.interior)
         iterations += 1
     seconds = time.perf_counter() - started

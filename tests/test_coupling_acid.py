@@ -18,11 +18,11 @@ def dissolve_iterations(
     shape, n, gain=1.0, method="signed_distance", tilt=96.0, extraction="track"
 ):
     ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), PARAMS)
-    e = acid.tilt(PARAMS, tilt)
     depth = 0.005 * float(np.sqrt(polygon.area(shape) / np.pi).mean())
+    control = acid.Control(acid.tilt(PARAMS, tilt), depth, gain, method, extraction)
     history = [shape]
     for _ in range(n):
-        d = acid.dissolve(history[-1], ctx, PARAMS, e, depth, gain, method, extraction)
+        d = acid.dissolve(history[-1], ctx, PARAMS, control)
         history.append(d.shape)
         shifts = d.shift
     return np.stack(history), depth, shifts
@@ -36,13 +36,13 @@ def erode_square(tilt, extraction, left=0.4, side=420e-6, angle=0.3):
     a0 = float(polygon.area(shape)[0])
     depth = 0.005 * np.sqrt(a0 / np.pi)
     ctx = acid.patch(float(np.linalg.norm(shape, axis=-1).max()), PARAMS)
-    e = acid.tilt(PARAMS, tilt)
-    gain, centre, interior, n = 1.0, np.zeros(2), 1.0, 0
+    control = acid.Control(acid.tilt(PARAMS, tilt), depth, extraction=extraction)
+    centre, interior, n = np.zeros(2), 1.0, 0
     while polygon.area(shape)[0] > left * a0:
         before = np.sqrt(polygon.area(shape)[0] / np.pi)
-        d = acid.dissolve(shape, ctx, PARAMS, e, depth, gain, extraction=extraction)
+        d = acid.dissolve(shape, ctx, PARAMS, control)
         shape, centre, interior, n = d.shape, centre + d.shift[0], min(interior, d.interior), n + 1
-        gain = acid.next_gain(gain, depth, before - np.sqrt(d.area[0] / np.pi))
+        control = control.corrected(before - np.sqrt(d.area[0] / np.pi))
     outline = shape[0] + centre
     ideal = polygon.square(np.sqrt(polygon.area(outline)), 4, angle=angle)
     a, b = polygon.resample(outline, 4000), polygon.resample(ideal, 4000)

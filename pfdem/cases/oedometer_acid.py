@@ -180,6 +180,13 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     r0 = _initial_dissolvable_radius(state)
     depth = p.size_step * r0
     initial = _r_eq(state.initial_area[g.ident[g.kind == DISSOLVABLE]])
+    control = acid.Control(
+        e=acid.tilt(config.phasefield, p.tilt_fraction),
+        depth=depth,
+        gain=state.gain,
+        method=p.rebuild,
+        extraction=p.extraction,
+    )
     outcome = acid.iterate(
         g,
         state.walls,
@@ -187,13 +194,9 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         config.material,
         config.dem,
         config.phasefield,
-        e=acid.tilt(config.phasefield, p.tilt_fraction),
-        depth=depth,
-        gain=state.gain,
+        control,
         smallest=p.min_size * initial,
         patch_radius=state.patch_radius,
-        method=p.rebuild,
-        extraction=p.extraction,
         clock=clock,
     )
     result = outcome.dissolution
@@ -201,7 +204,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         outcome.relaxed,
         scheduled=_scheduled(state, config),
         time=state.time + result.interval,
-        gain=acid.next_gain(state.gain, depth, outcome.achieved),
+        gain=control.corrected(outcome.achieved).gain,
         size_reduction=outcome.achieved / r0,
         removed=outcome.removed,
         lost_area=state.lost_area + float(result.lost_area.sum()),

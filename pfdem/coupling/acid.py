@@ -29,7 +29,7 @@ from __future__ import annotations
 import functools
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import ndimage
@@ -40,6 +40,37 @@ from pfdem.coupling import dem_to_pf, pf_to_dem
 from pfdem.geometry import polygon
 from pfdem.state import DISSOLVABLE, Contacts, Fields, Grains, Walls
 from pfdem.timing import UNTIMED, Clock
+
+
+@dataclass(frozen=True, slots=True)
+class Control:
+    """The rate control of one iteration: how deep the grains dissolve, and how the interval
+    that does it is found and its outlines read back."""
+
+    e: float  # J/m³, acid energy (:func:`tilt`)
+    depth: float  # m, target mean drop of the equivalent radius
+    # correction of the interval predicted from the front speed, the running ratio of target
+    # to achieved reduction (the rebuilt cosine profile relaxes towards the tanh profile at
+    # the start of every interval, which the speed does not account for)
+    gain: float = 1.0
+    # the rebuild profile (:func:`pfdem.coupling.dem_to_pf.rebuild`): the paper's "radial"
+    # profile is too wide where the boundary is oblique to its rays, relaxes and lags the
+    # prescribed rate; "signed_distance" keeps the equilibrium width (docs/measurements.md,
+    # acid rebuild profile)
+    method: str = "signed_distance"
+    # "track" moves each polygon onto the new front edge by edge, keeping its corners
+    # (:func:`pfdem.coupling.pf_to_dem.track`); "contour" resamples the η = ½ contour, which
+    # rounds corners a little at every iteration (:func:`pfdem.coupling.pf_to_dem.extract`)
+    extraction: str = "track"
+
+    def corrected(self, achieved: float) -> Control:
+        """The control of the next iteration after this one lowered R_eq by ``achieved`` (m)
+        on average: the gain corrected by depth/achieved (at most ×2 a step), kept within
+        [¼, 4]."""
+        if achieved <= 0:
+            return self
+        ratio = np.clip(self.depth / achieved, 0.5, 2.0)
+        return replace(self, gain=float(np.clip(self.gain * ratio, 0.25, 4.0)))
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,56 +145,33 @@ def rate(shape: np.ndarray, params: PhaseFieldParams, e: float) -> np.ndarray:
     )
 
 
-def next_gain(gain: float, depth: float, achieved: float) -> float:
-    """The interval's gain for the next iteration from the target ``depth`` and the
-    ``achieved`` mean drop of the equivalent radius (m) of this one: corrected by their ratio
-    (at most ×2 a step), kept within [¼, 4]."""
-    if achieved <= 0:
-        return gain
-    return float(np.clip(gain * np.clip(depth / achieved, 0.5, 2.0), 0.25, 4.0))
-
-
 def dissolve(
     shape: np.ndarray,
     ctx: phasefield.Context,
     params: PhaseFieldParams,
-    e: float,
-    depth: float,
-    gain: float = 1.0,
-    method: str = "signed_distance",
-    extraction: str = "track",
+    control: Control,
     clock: Clock = UNTIMED,
 ) -> Dissolution:
-    """Dissolve D grains until their equivalent radii have dropped by ``depth`` (m) on average.
+    """Dissolve D grains until their equivalent radii have dropped by ``control.depth`` (m)
+    on average.
 
     Parameters
     ----------
     shape : (D, V, 2) float, m — body-frame outlines, centroid at the origin.
     ctx : the patch (:func:`patch`).
     params : phase-field parameters (mode "acid").
-    e : acid energy (:func:`tilt`), J/m³.
-    depth : target drop of the equivalent radius, m.
-    gain : correction of the interval predicted from the front speed (the caller's running
-        ratio of target to achieved reduction: the rebuilt cosine profile relaxes towards the
-        tanh profile at the start of every interval, which the speed does not account for).
-    method : the rebuild profile (:func:`pfdem.coupling.dem_to_pf.rebuild`): the paper's
-        "radial" profile is too wide where the boundary is oblique to its rays, relaxes and
-        lags the prescribed rate; "signed_distance" keeps the equilibrium width (the
-        measurements: docs/measurements.md, acid rebuild profile).
-    extraction : how the new outlines are read from the fields: "track" moves each polygon
-        onto the new front edge by edge, keeping its corners (:func:`pfdem.coupling.pf_to_dem.
-        track`); "contour" resamples the η = ½ contour, which rounds corners a little at every
-        iteration (:func:`pfdem.coupling.pf_to_dem.extract`).
+    control : the tilt, depth, gain, rebuild profile and extraction (:class:`Control`).
     clock : where the rebuild and extraction (``coupling``) and the advance (``pf``) are
         timed.
     """
+    e, depth, method, extraction = control.e, control.depth, control.method, control.extraction
     if extraction not in ("track", "contour"):
         raise ValueError(f"extraction {extraction!r} unknown; use 'track' or 'contour'")
     shape = np.asarray(shape, dtype=float)
     area0 = polygon.area(shape)
     r_eq = polygon.equivalent_radius(area0)
     target = area0 - np.pi * np.maximum(r_eq - depth, 0.0) ** 2
-    interval = gain * float(target.sum() / rate(shape, params, e).sum())
+    interval = control.gain * float(target.sum() / rate(shape, params, e).sum())
     width = phasefield.cosine_width(params.gradient_coefficient, params.barrier_height)
     with clock("coupling"):
         eta = dem_to_pf.rebuild(shape, ctx.x, width, method, lattice=(ctx.xs, ctx.ys))
@@ -224,43 +232,29 @@ def iterate(
     material: MaterialParams,
     dem_params: DEMParams,
     params: PhaseFieldParams,
+    control: Control,
     *,
-    e: float,
-    depth: float,
-    gain: float,
     smallest: np.ndarray,
     patch_radius: float,
-    method: str = "signed_distance",
-    extraction: str = "track",
     clock: Clock = UNTIMED,
 ) -> Iteration:
     """One PFDEM iteration of acid dissolution (paper §3).
 
     1. the dissolvable grains are dissolved on the shared patch (:func:`dissolve`: η rebuilt
        from each polygon, the phase field advanced for the interval that lowers R_eq by
-       ``depth`` m on average, the new outlines read from the fields);
+       ``control.depth`` m on average, the new outlines read from the fields);
     2. each grain takes its new outline in its body frame (:func:`pfdem.dem.reshaped`: σ
        kept, the centroid shift turned into the world frame);
     3. grains that vanished or whose R_eq fell below ``smallest`` (D,) m are removed with
        their contacts (:func:`pfdem.dem.kept`);
     4. the DEM relaxes the oedometer to equilibrium.
 
-    ``e``, ``gain``, ``method`` and ``extraction`` are those of :func:`dissolve`;
-    ``patch_radius`` (m) sizes the patch (:func:`patch`).
+    ``control`` is that of :func:`dissolve`; ``patch_radius`` (m) sizes the patch
+    (:func:`patch`).
     """
     diss = np.flatnonzero(grains.kind == DISSOLVABLE)
     before = polygon.equivalent_radius(polygon.area(grains.shape[diss]))
-    result = dissolve(
-        grains.shape[diss],
-        patch(patch_radius, params),
-        params,
-        e,
-        depth,
-        gain,
-        method,
-        extraction,
-        clock,
-    )
+    result = dissolve(grains.shape[diss], patch(patch_radius, params), params, control, clock)
     with clock("coupling"):
         alive = ~result.gone
         idx = diss[alive]
@@ -274,7 +268,7 @@ def iterate(
             result.polar_moment[alive],
         )
         after = polygon.equivalent_radius(result.area)
-        achieved = float((before - after)[alive].mean()) if alive.any() else depth
+        achieved = float((before - after)[alive].mean()) if alive.any() else control.depth
         keep = np.ones(grains.count, dtype=bool)
         keep[diss[(after < smallest) | result.gone]] = False
         grains, contacts = dem.kept(grains, contacts, keep)
