@@ -24,7 +24,7 @@ from pfdem import dem
 from pfdem.config import DEMParams, MaterialParams, SampleParams
 from pfdem.dem import sample
 from pfdem.geometry import polygon
-from pfdem.state import Contacts
+from pfdem.state import Contacts, Packing
 
 
 def _emit(name: str, value: float, unit: str) -> None:
@@ -33,11 +33,11 @@ def _emit(name: str, value: float, unit: str) -> None:
 
 def _rate(stage: dem.Stage, material: MaterialParams, params: DEMParams, n_steps: int) -> float:
     """Best of three timed runs (the least disturbed by other work on the machine)."""
-    dem.run(stage.grains, stage.walls, stage.contacts, material, params, 10)  # compile, warm
+    dem.run(stage.packing, material, params, 10)  # compile, warm
     best = math.inf
     for _ in range(3):
         t0 = time.perf_counter()
-        dem.run(stage.grains, stage.walls, stage.contacts, material, params, n_steps)
+        dem.run(stage.packing, material, params, n_steps)
         best = min(best, time.perf_counter() - t0)
     return stage.grains.count * n_steps / best
 
@@ -74,7 +74,7 @@ def main() -> None:
     _emit("prange_launch_2000", cost * 1e6, "µs")
     material, params = MaterialParams(), DEMParams()
     t0 = time.perf_counter()
-    dem.run(*_tiny(), material, params, 2)
+    dem.run(_tiny(), material, params, 2)
     _emit("dem_compile_time", time.perf_counter() - t0, "s")
     t0 = time.perf_counter()
     packed = sample.generate(
@@ -91,7 +91,7 @@ def main() -> None:
     phase = np.random.default_rng(1).uniform(0.0, 2 * np.pi / 80, g.count)
     outline = polygon.disk(g.radius, 80, phase) + g.position[:, None, :]
     poly = dem.polygons(outline, g.density, g.kind)
-    settled = dem.run(poly, first.walls, Contacts.empty(), material, params, 2000)
+    settled = dem.run(Packing(poly, first.walls, Contacts.empty()), material, params, 2000)
     _emit(f"dem_80gons_{n}", _rate(settled, material, params, args.steps), "grain-steps/s")
     if args.case:
         from pfdem.cases import disk_dissolution
@@ -112,7 +112,7 @@ def main() -> None:
 def _tiny():
     grains = dem.disks(np.array([[0.0, 0.0]]), np.array([1e-3]), 1.0, np.array([0]))
     walls = dem.oedometer(-2e-3, 2e-3, -2e-3, 2e-3, 0.0)
-    return grains, walls, Contacts.empty()
+    return Packing(grains, walls, Contacts.empty())
 
 
 if __name__ == "__main__":

@@ -26,6 +26,7 @@ __all__ = [  # the names of pfdem.api
     "Case",
     "Config",
     "ConfigError",
+    "Packing",
     "SampleParams",
     "Sample",
     "Stage",

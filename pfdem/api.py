@@ -29,11 +29,13 @@ from pfdem.config import Config, ConfigError, SampleParams, dumps
 from pfdem.dem import Stage, measure, relax
 from pfdem.dem.sample import Sample
 from pfdem.io.netcdf import open_run, open_runs
+from pfdem.state import Packing
 
 __all__ = [
     "Case",
     "Config",
     "ConfigError",
+    "Packing",
     "SampleParams",
     "Sample",
     "Stage",

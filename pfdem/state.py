@@ -86,6 +86,16 @@ class Contacts:
 
 
 @dataclass(frozen=True, slots=True)
+class Packing:
+    """Grains in their walls and the contacts between them: what a DEM stage takes and
+    returns (:func:`pfdem.dem.relax`), and what a coupling hands from one stage to the next."""
+
+    grains: Grains
+    walls: Walls
+    contacts: Contacts
+
+
+@dataclass(frozen=True, slots=True)
 class Given:
     """Grains given by the user (a sample file, :func:`pfdem.io.samples.read`): disks or
     polygon outlines, with kinds; the sample builder takes them in place of drawn ones."""

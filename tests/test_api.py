@@ -52,7 +52,7 @@ def test_a_sample_is_the_one_its_case_builds(tmp_path):
     config = pfdem.defaults("oedometer_acid", "quick", {"case_params.sample.grains": 20})
     made = pfdem.sample(config)
     assert made.converged and made.grains.count == 20 and made.square.any()
-    stage = pfdem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+    stage = pfdem.relax(made.packing, config.material, config.dem)
     case = pfdem.case(
         "oedometer_acid"
     )  # its build is this sample relaxed: the same k0, bit for bit

@@ -14,7 +14,7 @@ from pfdem.config import DEMParams, MaterialParams
 from pfdem.dem import kernels
 from pfdem.dem.laws import effective_moduli
 from pfdem.geometry import polygon
-from pfdem.state import DISK, POLYGON, Contacts, Grains
+from pfdem.state import DISK, POLYGON, Contacts, Grains, Packing
 
 MAT = MaterialParams()
 L, R = 1e-3, 4e-4  # m, side of the square, radius of the disk
@@ -45,7 +45,7 @@ def _far_walls():
 
 def _one_step(grains):
     """The contact of the two grains evaluated at their given state (one step at rest)."""
-    return dem.run(grains, _far_walls(), Contacts.empty(), MAT, STILL, 1)
+    return dem.run(Packing(grains, _far_walls(), Contacts.empty()), MAT, STILL, 1)
 
 
 def _hertz(delta, r_square):
@@ -131,7 +131,7 @@ def test_an_undamped_frictionless_collision_with_a_corner_keeps_its_energy():
     errors = []
     for fraction, steps in ((0.125, 4000), (0.0625, 8000)):
         params = dataclasses.replace(STILL, dt_fraction=fraction)
-        s = dem.run(g, _far_walls(), Contacts.empty(), MAT, params, steps)
+        s = dem.run(Packing(g, _far_walls(), Contacts.empty()), MAT, params, steps)
         assert s.contacts.count == 0 and s.trace.elastic[-1] == 0.0
         errors.append(abs((s.trace.kinetic[-1] + s.trace.rotational[-1]) / before - 1.0))
         momentum = (g.mass[:, None] * s.grains.velocity).sum(axis=0)

@@ -14,7 +14,7 @@ from pfdem.config import DEMParams, MaterialParams, SampleParams
 from pfdem.dem import engine, kernels, sample
 from pfdem.dem.laws import damping_coefficient, effective_moduli
 from pfdem.geometry import polygon
-from pfdem.state import Contacts, Walls
+from pfdem.state import Contacts, Packing, Walls
 
 MAT = MaterialParams()
 R = 350e-6
@@ -58,7 +58,7 @@ def test_restitution_of_head_on_disk_collision(e, v):
     """Binary head-on collision: −Δv_after/Δv_before = e within ±0.02 at any impact speed."""
     params = DEMParams(restitution=e, friction_grain_grain=0.0)
     g = _two("disk", 1e-9, v)
-    s = dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, _collision_steps(g, v, params))
+    s = dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, params, _collision_steps(g, v, params))
     assert s.contacts.count == 0
     measured = (s.grains.velocity[1, 0] - s.grains.velocity[0, 0]) / v
     assert measured == pytest.approx(e, abs=0.02)
@@ -71,7 +71,9 @@ def test_restitution_of_head_on_80gon_collision(e):
     rng = np.random.default_rng(7)
     for v in (0.01, 1.0):
         g = _two("poly", 1e-9, v, rng)
-        s = dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, _collision_steps(g, v, params))
+        s = dem.run(
+            Packing(g, NO_WALLS, Contacts.empty()), MAT, params, _collision_steps(g, v, params)
+        )
         measured = (s.grains.velocity[1, 0] - s.grains.velocity[0, 0]) / v
         assert measured == pytest.approx(e, abs=0.02)
 
@@ -80,7 +82,7 @@ def test_far_grains_collide_after_verlet_rebuilds():
     """Grains starting 10 R apart still collide: the list is rebuilt as they move."""
     params = DEMParams(restitution=0.9, friction_grain_grain=0.0)
     g = _two("disk", 10 * R, 20.0)
-    s = dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, 6000)
+    s = dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, params, 6000)
     assert s.grains.velocity[1, 0] > 0.0 > s.grains.velocity[0, 0]
     assert s.rebuilds > 6000 // params.stability_window
 
@@ -108,7 +110,7 @@ def test_static_hertz_overlaps_of_a_two_grain_stack(kind):
     g, walls, params = _stack(kind, 1e4)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=100000)
+        s = dem.relax(Packing(g, walls, Contacts.empty()), MAT, params, max_steps=100000)
     assert s.converged
     ygg, _, ygw, _ = effective_moduli(MAT)
     m = s.grains.mass
@@ -143,7 +145,7 @@ def test_tilted_square_lands_flat_and_comes_to_rest(tilt):
     params = DEMParams(gravity=(0.0, -1e4), restitution=0.5, kinetic_tolerance=1e-12)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=50000)
+        s = dem.relax(Packing(g, walls, Contacts.empty()), MAT, params, max_steps=50000)
     assert s.converged
     assert s.grains.angle[0] + tilt == pytest.approx(0.0, abs=1e-6)
     assert s.walls.force[2] == pytest.approx(g.mass[0] * 1e4, rel=1e-4)
@@ -166,7 +168,7 @@ def test_square_pressed_flat_on_a_wall_comes_to_rest():
     motion = {}
     for smoothing in (DEMParams().overlap_smoothing, 0.0):
         params = DEMParams(gravity=(0.0, -g_acc), overlap_smoothing=smoothing)
-        s = dem.run(g, walls, Contacts.empty(), MAT, params, 20000)
+        s = dem.run(Packing(g, walls, Contacts.empty()), MAT, params, 20000)
         tr = s.trace
         motion[smoothing] = ((tr.kinetic + tr.rotational) / tr.elastic).max()
         if smoothing > 0.0:
@@ -192,7 +194,7 @@ def test_sliding_on_a_frictional_wall_decelerates_at_mu_g():
         dem.oedometer(-1.0, 1.0, 0.0, 1.0, 0.0), force_controlled=np.zeros(4, bool)
     )
     n = 4000
-    s = dem.run(grains, walls, Contacts.empty(), MAT, params, n)
+    s = dem.run(Packing(grains, walls, Contacts.empty()), MAT, params, n)
     decel = (v0 - s.grains.velocity[0, 0]) / (n * s.dt)
     assert decel == pytest.approx(mu * g_acc, rel=0.01)
     # still sliding; the friction torque μmgR spins it up clockwise at 2μg/R
@@ -203,9 +205,9 @@ def test_frictionless_elastic_packing_conserves_energy(disk_packing):
     """e = 1, μ = 0, fixed walls, disks: |E(10⁴ steps) − E(0)|/E(0) < 1e-3."""
     params = DEMParams(restitution=1.0, friction_grain_grain=0.0)
     g, w = _agitated(disk_packing)
-    s0 = dem.run(g, w, Contacts.empty(), MAT, params, 1)
+    s0 = dem.run(Packing(g, w, Contacts.empty()), MAT, params, 1)
     e0 = s0.trace.kinetic[-1] + s0.trace.rotational[-1] + s0.trace.elastic[-1]
-    s = dem.run(s0.grains, s0.walls, s0.contacts, MAT, params, 10000)
+    s = dem.run(s0.packing, MAT, params, 10000)
     e1 = s.trace.kinetic[-1] + s.trace.rotational[-1] + s.trace.elastic[-1]
     assert abs(e1 - e0) / e0 < 1e-3
 
@@ -219,9 +221,9 @@ def test_frictionless_elastic_80gon_packing_conserves_energy(disk_packing):
     outline = polygon.disk(g.radius, 80, phase) + g.position[:, None, :]
     pg = dataclasses.replace(dem.polygons(outline, g.density, g.kind), velocity=g.velocity)
     params = DEMParams(restitution=1.0, friction_grain_grain=0.0)
-    s0 = dem.run(pg, w, Contacts.empty(), MAT, params, 1)
+    s0 = dem.run(Packing(pg, w, Contacts.empty()), MAT, params, 1)
     e0 = s0.trace.kinetic[-1] + s0.trace.rotational[-1] + s0.trace.elastic[-1]
-    s = dem.run(s0.grains, s0.walls, s0.contacts, MAT, params, 10000)
+    s = dem.run(s0.packing, MAT, params, 10000)
     e1 = s.trace.kinetic[-1] + s.trace.rotational[-1] + s.trace.elastic[-1]
     assert abs(e1 - e0) / e0 < 1e-3
     assert s.trace.rotational[-1] > 1e-6 * e0  # the grains do turn
@@ -238,7 +240,7 @@ def test_initial_overlap_above_limit_is_an_error_naming_the_grains():
     """Overlap of 0.5 R between grains 0 and 1 (limit 0.2 R) → DEMError naming both."""
     g = _two("disk", -0.5 * R, 0.0)
     with pytest.raises(dem.DEMError, match=r"grain 0 and grain 1"):
-        dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+        dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 1)
 
 
 def test_a_deep_overlap_carried_by_a_contact_is_not_an_input_error():
@@ -246,13 +248,16 @@ def test_a_deep_overlap_carried_by_a_contact_is_not_an_input_error():
     dissolving grain in a force chain) is accepted and pushed apart."""
     g = _two("disk", -0.5 * R, 0.0)
     made = dem.run(
-        g, NO_WALLS, Contacts.empty(), MAT, dataclasses.replace(DEMParams(), overlap_limit=1.0), 1
+        Packing(g, NO_WALLS, Contacts.empty()),
+        MAT,
+        dataclasses.replace(DEMParams(), overlap_limit=1.0),
+        1,
     )
     assert made.contacts.overlap[0] == pytest.approx(0.5 * R, rel=1e-2)
-    after = dem.run(made.grains, NO_WALLS, made.contacts, MAT, DEMParams(), 3)
+    after = dem.run(Packing(made.grains, NO_WALLS, made.contacts), MAT, DEMParams(), 3)
     assert after.contacts.overlap[0] < made.contacts.overlap[0]
     with pytest.raises(dem.DEMError, match=r"grain 0 and grain 1"):  # without the contact
-        dem.run(made.grains, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 3)
+        dem.run(Packing(made.grains, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 3)
 
 
 def test_time_step_above_critical_is_an_error():
@@ -264,7 +269,7 @@ def test_time_step_above_critical_is_an_error():
         math.pi * R / (0.1631 * nu + 0.8766) * math.sqrt(MAT.density / gmod)
     )
     with pytest.raises(dem.DEMError, match="Δt_crit"):
-        dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1, dt=1.01 * crit)
+        dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 1, dt=1.01 * crit)
 
 
 def test_state_that_stops_being_finite_is_an_error_naming_grain_and_step():
@@ -276,10 +281,10 @@ def test_state_that_stops_being_finite_is_an_error_naming_grain_and_step():
     )
     g = dataclasses.replace(_two("disk", 1e-3, 0.0), velocity=np.array([[0.0, 0.0], [1e300, 0.0]]))
     with pytest.raises(dem.DEMError, match=r"grain 1 .* at step 2 "):
-        dem.run(g, walls, Contacts.empty(), MAT, DEMParams(), 5)
+        dem.run(Packing(g, walls, Contacts.empty()), MAT, DEMParams(), 5)
     g = dataclasses.replace(g, velocity=np.array([[0.0, np.nan], [0.0, 0.0]]))
     with pytest.raises(dem.DEMError, match="grain 0 .*velocity"):
-        dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 5)
+        dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 5)
 
 
 def test_step_cap_warns_and_flags_not_converged():
@@ -287,7 +292,7 @@ def test_step_cap_warns_and_flags_not_converged():
     g, walls, params = _stack("disk", 1e4)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        s = dem.relax(g, walls, Contacts.empty(), MAT, params, max_steps=10)
+        s = dem.relax(Packing(g, walls, Contacts.empty()), MAT, params, max_steps=10)
     assert not s.converged and s.steps == 10
     assert any("not converged" in str(w.message) for w in caught)
 
@@ -330,7 +335,7 @@ def test_grains_piled_by_one_step_are_an_error_naming_grain_and_step():
         match=r"^grain 0 has 39 neighbours at step 2 of the "
         r"stage, more than the 19 a packing .* load is too large",
     ) as err:
-        dem.run(g, NO_WALLS, Contacts.empty(), MAT, params, 5)
+        dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, params, 5)
     assert "\n" not in str(err.value)
 
 
@@ -340,7 +345,7 @@ def test_grains_piled_in_the_input_are_an_error_naming_the_grain():
     g = _ring(40, 3.0)
     g = dataclasses.replace(g, position=0.01 * g.position)
     with pytest.raises(dem.DEMError, match=r"^grain 0 overlaps 39 grains, more than the 18 "):
-        dem.run(g, NO_WALLS, Contacts.empty(), MAT, DEMParams(), 1)
+        dem.run(Packing(g, NO_WALLS, Contacts.empty()), MAT, DEMParams(), 1)
 
 
 @pytest.mark.parametrize("far", [1e3, 1e300, -1e300])

@@ -16,7 +16,7 @@ from pfdem.config import DEMParams, MaterialParams, SampleParams
 from pfdem.dem import engine, sample
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.state import DISK, Contacts
+from pfdem.state import DISK, Contacts, Packing
 
 MAT = MaterialParams()
 SQUARES_40 = SampleParams(grains=40, dissolvable_fraction=0.15, dissolvable_shape="square")
@@ -34,7 +34,7 @@ def relaxed():
         SampleParams(grains=60, dissolvable_fraction=0.15),
         discretise=False,
     )
-    return dem.relax(made.grains, made.walls, made.contacts, MAT, DEMParams())
+    return dem.relax(made.packing, MAT, DEMParams())
 
 
 def test_unbalanced_force_is_mean_net_force_over_mean_contact_force(relaxed):
@@ -42,7 +42,7 @@ def test_unbalanced_force_is_mean_net_force_over_mean_contact_force(relaxed):
     the step (normal and tangential force magnitudes; the list holds the tangential spring
     force, the kernel the force with its damping, hence 1e-5 and not round-off)."""
     g, w, c = relaxed.grains, relaxed.walls, relaxed.contacts
-    s = dem.run(g, w, c, MAT, DEMParams(), 1)
+    s = dem.run(Packing(g, w, c), MAT, DEMParams(), 1)
     net = np.linalg.norm(g.mass[:, None] * (s.grains.velocity - g.velocity) / s.dt, axis=1)
     contact = np.hypot(s.contacts.fn, s.contacts.tangential).mean()
     assert s.trace.unbalanced[-1] == pytest.approx(net.mean() / contact, rel=1e-5)
@@ -54,7 +54,7 @@ def test_a_converged_relaxation_stays_at_rest(relaxed):
     p = DEMParams()
     assert relaxed.converged and relaxed.unbalanced < p.unbalanced_tolerance
     window = len(relaxed.trace.kinetic)
-    after = dem.run(relaxed.grains, relaxed.walls, relaxed.contacts, MAT, p, 3 * window)
+    after = dem.run(relaxed.packing, MAT, p, 3 * window)
     before = dem.measure(relaxed.grains, relaxed.walls, relaxed.contacts)
     later = dem.measure(after.grains, after.walls, after.contacts)
     assert abs(later.k0 - before.k0) < p.k0_tolerance
@@ -92,7 +92,7 @@ def test_not_converged_fails_the_stage_on_request(relaxed):
     converged False; with 'fail' a DEMError that names the criteria not met."""
     jolt = np.random.default_rng(0).normal(0.0, 50.0, relaxed.grains.velocity.shape)
     g = dataclasses.replace(relaxed.grains, velocity=jolt)
-    args = (g, relaxed.walls, relaxed.contacts, MAT)
+    args = (Packing(g, relaxed.walls, relaxed.contacts), MAT)
     with pytest.warns(RuntimeWarning, match="not converged"):
         s = dem.relax(*args, DEMParams(), max_steps=200)
     assert not s.converged and s.steps == 200
@@ -127,7 +127,9 @@ def test_square_with_a_bulged_face_pressed_on_a_wall_comes_to_rest():
     )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        s = dem.run(g, walls, Contacts.empty(), MAT, DEMParams(gravity=(0.0, -g_acc)), 30000)
+        s = dem.run(
+            Packing(g, walls, Contacts.empty()), MAT, DEMParams(gravity=(0.0, -g_acc)), 30000
+        )
     tail = s.trace.tail(5000)
     assert (tail.rotational / tail.elastic).max() < 1e-12
     assert tail.wall_force[-1, 2] == pytest.approx(g.mass[0] * g_acc, rel=1e-6)
@@ -148,7 +150,7 @@ def test_one_and_two_threads_give_the_same_state_bit_for_bit(monkeypatch, undiss
     for threads in (1, min(2, numba.config.NUMBA_NUM_THREADS)):
         numba.set_num_threads(threads)
         try:
-            s = dem.run(made.grains, made.walls, made.contacts, MAT, DEMParams(), 600)
+            s = dem.run(made.packing, MAT, DEMParams(), 600)
         finally:
             numba.set_num_threads(before)
         states.append(
@@ -176,7 +178,7 @@ def test_blocked_rotation_keeps_every_angle_over_a_relaxation():
     with 'free' the same relaxation turns the grains."""
     made = sample.generate(MAT, DEMParams(), np.random.default_rng(4), SQUARES_40, n_vertices=40)
     spun = dataclasses.replace(made.grains, spin=np.full(made.grains.count, 50.0))
-    args = (spun, made.walls, made.contacts, MAT)
+    args = (Packing(spun, made.walls, made.contacts), MAT)
     blocked = dem.relax(*args, DEMParams(rotation="blocked"))
     assert blocked.converged
     assert np.array_equal(blocked.grains.angle, made.grains.angle)
@@ -189,13 +191,10 @@ def test_a_long_stage_logs_its_progress_and_ends_where_it_would_have(relaxed, mo
     """With the interval at 0 s every chunk after the first logs its steps, k0 and the
     criteria not yet met; the stage ends in the same state bit for bit."""
     jolt = np.random.default_rng(0).normal(0.0, 50.0, relaxed.grains.velocity.shape)
-    args = (
-        dataclasses.replace(relaxed.grains, velocity=jolt),
-        relaxed.walls,
-        relaxed.contacts,
-        MAT,
-        DEMParams(),
+    packing = Packing(
+        dataclasses.replace(relaxed.grains, velocity=jolt), relaxed.walls, relaxed.contacts
     )
+    args = (packing, MAT, DEMParams())
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         quiet = dem.relax(*args, max_steps=200)

@@ -12,7 +12,7 @@ import pytest
 from pfdem import dem
 from pfdem.config import SQUARE_SIDES, DEMParams, MaterialParams, SampleParams
 from pfdem.dem import sample
-from pfdem.state import Contacts
+from pfdem.state import Contacts, Packing
 
 MAT = MaterialParams()
 
@@ -197,4 +197,4 @@ def test_second_loading_accepts_the_first_loadings_deep_overlaps():
     deep = (j >= 0) & (delta > 0.2 * np.minimum(radius[i], radius[np.maximum(j, 0)]))
     assert deep.any()
     with pytest.raises(dem.DEMError, match="initial overlap"):
-        dem.relax(first.grains, first.walls, Contacts.empty(), MAT, params, 10)
+        dem.relax(Packing(first.grains, first.walls, Contacts.empty()), MAT, params, 10)

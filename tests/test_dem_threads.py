@@ -13,7 +13,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.config import DEMParams, MaterialParams
-from pfdem.state import Contacts
+from pfdem.state import Contacts, Packing
 
 
 def test_a_parallel_dem_call_runs_on_a_threading_layer_other_than_tbb():
@@ -21,7 +21,7 @@ def test_a_parallel_dem_call_runs_on_a_threading_layer_other_than_tbb():
     and the order pfdem sets is in numba's config."""
     grains = dem.disks(np.array([[0.0, 0.0]]), np.array([1e-3]), 1.0, np.array([0]))
     walls = dem.oedometer(-2e-3, 2e-3, -2e-3, 2e-3, 0.0)
-    dem.run(grains, walls, Contacts.empty(), MaterialParams(), DEMParams(), 2)
+    dem.run(Packing(grains, walls, Contacts.empty()), MaterialParams(), DEMParams(), 2)
     assert numba.threading_layer() in ("omp", "workqueue")
     assert numba.config.THREADING_LAYER_PRIORITY[-1] == "tbb"
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from pfdem import dem
 from pfdem.config import DEMParams, MaterialParams
-from pfdem.state import Contacts
+from pfdem.state import Contacts, Packing
 
 material = MaterialParams()  # Y = 70 GPa, ν = 0.3, ρ = 2500 kg/m³
 settings = DEMParams(friction_grain_grain=0.0)
@@ -33,7 +33,7 @@ def pressed(force: float) -> tuple[float, float]:
         kind=np.zeros(2, int),
     )
     walls = dem.oedometer(-1.05 * R, 1.05 * R, 0.0, 4 * R, top_force=force)
-    stage = dem.relax(grains, walls, Contacts.empty(), material, settings)
+    stage = dem.relax(Packing(grains, walls, Contacts.empty()), material, settings)
     pair = stage.contacts.j >= 0
     return float(stage.contacts.overlap[pair][0]), float(stage.contacts.fn[pair][0])
 

@@ -34,13 +34,7 @@ print(
 # %%
 # Friction on (μ = 0.5 between grains), relaxed to equilibrium under the same top force.
 
-stage = dem.relax(
-    sample.grains,
-    sample.walls,
-    sample.contacts,
-    material,
-    dataclasses.replace(settings, friction_grain_grain=0.5),
-)
+stage = dem.relax(sample.packing, material, dataclasses.replace(settings, friction_grain_grain=0.5))
 m = dem.measure(stage.grains, stage.walls, stage.contacts, built.height)
 print(
     f"with friction: k0 = {m.k0:.3f}, σ_I = {m.sigma_1:.0f} N/m, σ_II = {m.sigma_2:.0f} N/m, "

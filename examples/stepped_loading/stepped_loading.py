@@ -15,6 +15,7 @@ import numpy as np
 from pfdem import dem
 from pfdem.cases import iteration_progress, no_criterion, oedometer
 from pfdem.config import Config, SampleParams, param, section
+from pfdem.state import Packing
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -45,7 +46,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         state.walls, target_force=state.walls.target_force * config.case_params.load_factor
     )
     with clock("dem"):
-        stage = dem.relax(state.grains, walls, state.contacts, config.material, config.dem)
+        stage = dem.relax(Packing(state.grains, walls, state.contacts), config.material, config.dem)
     return state.relaxed(stage)
 
 

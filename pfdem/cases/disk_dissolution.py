@@ -31,7 +31,7 @@ import numpy as np
 from pfdem import dem
 from pfdem.cases import oedometer
 from pfdem.config import Config, SampleParams, param
-from pfdem.state import DISSOLVABLE
+from pfdem.state import DISSOLVABLE, Packing
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -92,7 +92,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
         chosen = rng.choice(n, int(round(p.dissolvable_fraction * n)), replace=False)
         kind[chosen] = DISSOLVABLE
         grains = dataclasses.replace(made.grains, kind=kind)
-        stage = dem.relax(grains, made.walls, made.contacts, config.material, config.dem)
+        stage = dem.relax(Packing(grains, made.walls, made.contacts), config.material, config.dem)
     return State.built(stage, made.converged, initial_radius=grains.radius.copy(), scheduled=0.0)
 
 
@@ -106,7 +106,8 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         radius = np.where(diss, np.maximum(grains.radius - loss, loss), grains.radius)
         grains = dem.with_disk_radii(grains, radius)
     with clock("dem"):
-        stage = dem.relax(grains, state.walls, state.contacts, config.material, config.dem)
+        packing = Packing(grains, state.walls, state.contacts)
+        stage = dem.relax(packing, config.material, config.dem)
     n = state.iteration + 1
     r0 = state.initial_radius[diss]
     scheduled = oedometer.scheduled_fraction(r0, np.maximum(r0 - n * loss, loss))

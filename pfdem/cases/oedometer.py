@@ -20,7 +20,7 @@ from pfdem.config import Config, ConfigError, SampleParams, section
 from pfdem.dem import sample
 from pfdem.dem.walls import box
 from pfdem.io import samples
-from pfdem.state import DISSOLVABLE, Contacts, Grains, Walls
+from pfdem.state import DISSOLVABLE, Contacts, Grains, Packing, Walls
 
 
 def sample_section(**defaults):
@@ -66,7 +66,7 @@ def relaxed_sample(
     rng = np.random.default_rng([config.run.seed, 0])
     shape = {} if n_vertices is None else {"n_vertices": n_vertices}
     made = build_sample(config, params, rng, discretise=n_vertices is not None, **shape)
-    stage = dem.relax(made.grains, made.walls, made.contacts, config.material, config.dem)
+    stage = dem.relax(made.packing, config.material, config.dem)
     return stage, made.converged
 
 
@@ -129,6 +129,10 @@ class Equilibrium:
     contacts: Contacts
     reference_height: float  # m, H₀, box height of the built (iteration 0) equilibrium
     relaxation: Relaxation
+
+    @property
+    def packing(self) -> Packing:
+        return Packing(self.grains, self.walls, self.contacts)
 
     @classmethod
     def built(cls, stage: dem.Stage, converged: bool, **own: Any) -> Self:

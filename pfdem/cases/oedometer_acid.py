@@ -170,9 +170,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
     p = config.case_params
     if not p.dissolve:
         with clock("dem"):
-            relaxed = dem.relax(
-                state.grains, state.walls, state.contacts, config.material, config.dem
-            )
+            relaxed = dem.relax(state.packing, config.material, config.dem)
         return state.relaxed(
             relaxed, scheduled=_scheduled(state, config), size_reduction=0.0, removed=0
         )
@@ -188,9 +186,7 @@ def step(state: State, config: Config, clock: Clock = UNTIMED) -> State:
         extraction=p.extraction,
     )
     outcome = acid.iterate(
-        g,
-        state.walls,
-        state.contacts,
+        state.packing,
         config.material,
         config.dem,
         config.phasefield,

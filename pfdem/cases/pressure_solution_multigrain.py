@@ -162,7 +162,7 @@ def build(config: Config, clock: Clock = UNTIMED) -> State:
             config.phasefield,
         )
     return State.built(
-        replace(stage, grains=grains),
+        replace(stage, packing=replace(stage.packing, grains=grains)),
         built,
         time=0.0,
         sources=sources,

@@ -38,7 +38,7 @@ from pfdem import dem, phasefield
 from pfdem.config import DEMParams, MaterialParams, PhaseFieldParams
 from pfdem.coupling import dem_to_pf, pf_to_dem
 from pfdem.geometry import polygon
-from pfdem.state import DISSOLVABLE, Contacts, Fields, Grains, Walls
+from pfdem.state import DISSOLVABLE, Fields, Packing
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -226,9 +226,7 @@ def _extracted(shape, ctx, rebuilt, eta, width, extraction, interval, steps) -> 
 
 
 def iterate(
-    grains: Grains,
-    walls: Walls,
-    contacts: Contacts,
+    packing: Packing,
     material: MaterialParams,
     dem_params: DEMParams,
     params: PhaseFieldParams,
@@ -252,6 +250,7 @@ def iterate(
     ``control`` is that of :func:`dissolve`; ``patch_radius`` (m) sizes the patch
     (:func:`patch`).
     """
+    grains, contacts = packing.grains, packing.contacts
     diss = np.flatnonzero(grains.kind == DISSOLVABLE)
     before = polygon.equivalent_radius(polygon.area(grains.shape[diss]))
     result = dissolve(grains.shape[diss], patch(patch_radius, params), params, control, clock)
@@ -273,5 +272,5 @@ def iterate(
         keep[diss[(after < smallest) | result.gone]] = False
         grains, contacts = dem.kept(grains, contacts, keep)
     with clock("dem"):
-        relaxed = dem.relax(grains, walls, contacts, material, dem_params)
+        relaxed = dem.relax(Packing(grains, packing.walls, contacts), material, dem_params)
     return Iteration(relaxed, result, int((~keep).sum()), achieved)

@@ -33,7 +33,7 @@ from pfdem import phasefield as pf
 from pfdem.config import Config, ConfigError, DEMParams, MaterialParams, PhaseFieldParams
 from pfdem.coupling import dem_to_pf, energy, pf_to_dem, pressure
 from pfdem.geometry import polygon
-from pfdem.state import Contacts, Fields, Grains, Walls
+from pfdem.state import Contacts, Fields, Grains, Packing, Walls
 from pfdem.timing import UNTIMED, Clock
 
 
@@ -361,7 +361,7 @@ def relaxation(
 
     def relax(grains: Grains, outlines: np.ndarray) -> Motion:
         with clock("dem"):
-            stage = dem.relax(grains, walls, contacts, material, params)
+            stage = dem.relax(Packing(grains, walls, contacts), material, params)
         return Motion(stage.grains, contact_energies(stage.grains, stage.contacts, material), stage)
 
     return relax

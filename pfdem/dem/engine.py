@@ -46,7 +46,7 @@ from pfdem.dem import kernels
 from pfdem.dem.laws import critical_time_step, damping_coefficient, effective_moduli
 from pfdem.dem.walls import BOTTOM, LEFT, RIGHT, TOP, box
 from pfdem.geometry import polygon
-from pfdem.state import DISK, Contacts, Grains, Walls
+from pfdem.state import DISK, Contacts, Grains, Packing, Walls
 
 
 class DEMError(ValueError):
@@ -83,17 +83,27 @@ class Trace:
 
 @dataclass(frozen=True, slots=True)
 class Stage:
-    """What a DEM stage returns: the new state and how it got there."""
+    """What a DEM stage returns: the new packing and how it got there."""
 
-    grains: Grains
-    walls: Walls
-    contacts: Contacts
+    packing: Packing
     steps: int  # steps run
     converged: bool  # the equilibrium criteria hold at the end
     dt: float  # s
     dt_critical: float  # s
     rebuilds: int  # Verlet-list builds
     trace: Trace  # last window
+
+    @property
+    def grains(self) -> Grains:
+        return self.packing.grains
+
+    @property
+    def walls(self) -> Walls:
+        return self.packing.walls
+
+    @property
+    def contacts(self) -> Contacts:
+        return self.packing.contacts
 
     @property
     def unbalanced(self) -> float:
@@ -537,9 +547,8 @@ def _limits(grains, walls, material, dem, dt, n_max) -> tuple[int, int]:
     return window, cap
 
 
-def _stage(
-    grains, walls, contacts, material, dem, *, n_max, dt, until_equilibrium, known=None
-) -> Stage:
+def _stage(packing, material, dem, *, n_max, dt, until_equilibrium, known=None) -> Stage:
+    grains, walls, contacts = packing.grains, packing.walls, packing.contacts
     if grains.count == 0:
         raise DEMError("no grains")
     crit = critical_time_step(grains, material)
@@ -580,14 +589,11 @@ def _stage(
         if dem.on_not_converged == "fail":
             raise DEMError(f"{message}; dem.on_not_converged is 'fail'")
         warnings.warn(message, RuntimeWarning, stacklevel=3)
-    g, w, c = work.state()
-    return Stage(g, w, c, work.steps, converged, dt, crit, work.rebuilds, tr)
+    return Stage(Packing(*work.state()), work.steps, converged, dt, crit, work.rebuilds, tr)
 
 
 def run(
-    grains: Grains,
-    walls: Walls,
-    contacts: Contacts,
+    packing: Packing,
     material: MaterialParams,
     dem: DEMParams,
     n_steps: int,
@@ -597,15 +603,11 @@ def run(
     reports the equilibrium criteria on the last window."""
     if n_steps < 1:
         raise DEMError(f"n_steps must be ≥ 1, got {n_steps}")
-    return _stage(
-        grains, walls, contacts, material, dem, n_max=int(n_steps), dt=dt, until_equilibrium=False
-    )
+    return _stage(packing, material, dem, n_max=int(n_steps), dt=dt, until_equilibrium=False)
 
 
 def relax(
-    grains: Grains,
-    walls: Walls,
-    contacts: Contacts,
+    packing: Packing,
     material: MaterialParams,
     dem: DEMParams,
     max_steps: int | None = None,
@@ -615,17 +617,7 @@ def relax(
     wave-crossing times of an oedometer box, at most dem.max_steps); not converging is
     reported by ``Stage.converged`` and a RuntimeWarning, or with dem.on_not_converged =
     'fail' raised as a DEMError. ``known``: the pairs whose overlaps are the DEM's own, exempt
-    from the input check (default ``contacts``; the build's second loading starts without
-    contacts but from the first loading's overlaps)."""
+    from the input check (default ``packing.contacts``; the build's second loading starts
+    without contacts but from the first loading's overlaps)."""
     n_max = None if max_steps is None else int(max_steps)
-    return _stage(
-        grains,
-        walls,
-        contacts,
-        material,
-        dem,
-        n_max=n_max,
-        dt=None,
-        until_equilibrium=True,
-        known=known,
-    )
+    return _stage(packing, material, dem, n_max=n_max, dt=None, until_equilibrium=True, known=known)

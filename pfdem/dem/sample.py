@@ -52,7 +52,7 @@ from pfdem.dem.measure import measure
 from pfdem.dem.walls import oedometer
 from pfdem.geometry import polygon
 from pfdem.resources import GRAIN_BYTES_PER_VERTEX, check_fits
-from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Contacts, Given, Grains, Walls
+from pfdem.state import DISSOLVABLE, UNDISSOLVABLE, Contacts, Given, Grains, Packing, Walls
 
 log = logging.getLogger(__name__)
 
@@ -72,6 +72,10 @@ class Sample:
     def converged(self) -> bool:
         """Every loading reached equilibrium."""
         return all(s.converged for s in self.stages)
+
+    @property
+    def packing(self) -> Packing:
+        return Packing(self.grains, self.walls, self.contacts)
 
 
 def class_counts(n: int, fractions: np.ndarray) -> np.ndarray:
@@ -123,7 +127,7 @@ def _load(what: str, grains: Grains, walls: Walls, material, loading, steps, kno
     with its steps, k0 and convergence when it ends."""
     log.info("sample: %s, at most %d steps", what, steps)
     started = time.perf_counter()
-    stage = relax(grains, walls, Contacts.empty(), material, loading, steps, known)
+    stage = relax(Packing(grains, walls, Contacts.empty()), material, loading, steps, known)
     log.info(
         "sample: %s done: %d steps, k0 %.3g, %s, %.1f s",
         what.partition(" (")[0],

@@ -13,7 +13,7 @@ from pfdem.cases import oedometer
 from pfdem.config import Config
 from pfdem.dem.walls import box
 from pfdem.geometry import polygon
-from pfdem.state import Contacts, Grains, Walls
+from pfdem.state import Contacts, Grains, Packing, Walls
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,14 +72,8 @@ def discretised(loading: Loading, n_vertices: int, rng: np.random.Generator) -> 
 
 def advance(loading: Loading, config: Config) -> Loading:
     """The next ``trace_every`` DEM steps of the loading, E_k and E_el at their end."""
-    stage = dem.run(
-        loading.grains,
-        loading.walls,
-        loading.contacts,
-        config.material,
-        config.dem,
-        config.case_params.trace_every,
-    )
+    packing = Packing(loading.grains, loading.walls, loading.contacts)
+    stage = dem.run(packing, config.material, config.dem, config.case_params.trace_every)
     return dataclasses.replace(
         loading,
         grains=stage.grains,
