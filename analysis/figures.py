@@ -73,6 +73,13 @@ def _runs(n: int) -> str:
     return f"{n} run" if n == 1 else f"{n} runs"
 
 
+def _counts(counts: dict[str, int]) -> str:
+    """'5 runs each' when every line of a panel has as many runs, else each line's."""
+    if len(set(counts.values())) == 1:
+        return f"{_runs(next(iter(counts.values())))} each"
+    return ", ".join(f"{name}: {_runs(n)}" for name, n in counts.items())
+
+
 def label(da: xr.DataArray, fallback: str = "", width: int = 45) -> str:
     """'symbol [units]' of a common series, else 'long name [units]', for an axis, wrapped
     to ``width`` characters."""
@@ -240,7 +247,8 @@ def compare(
     colour per value of the run-sheet column ``hue`` and, with ``dashed`` = {``column``,
     ``value``}, the runs having that value dashed (e.g. no-dissolution controls). Lines are
     the mean over runs, bands Q1–Q3, both only where every run of the line is defined; the
-    legend gives each line's number of runs, crosses mark records not in equilibrium."""
+    title of each column gives its lines' numbers of runs (groups may differ: the legend is
+    the figure's), crosses mark records not in equilibrium."""
     groups = _groups(ds, by)
     fig = Figure(figsize=(4.4 * len(groups), 3.0 * len(variables)))
     grid = fig.subplots(len(variables), len(groups), squeeze=False, sharex="col")
@@ -253,6 +261,7 @@ def compare(
         else np.zeros(ds.sizes["run"], bool)
     )
     for col, (text, members) in enumerate(groups):
+        counts = {}
         for row, var in enumerate(variables):
             ax = grid[row, col]
             for h in hues:
@@ -262,7 +271,8 @@ def compare(
                     ]
                     if not chosen:
                         continue
-                    name = f"{hue}={h}{', control' if is_control else ''} ({_runs(len(chosen))})"
+                    name = f"{hue}={h}{', control' if is_control else ''}"
+                    counts[name] = len(chosen)
                     sub = ds[var].isel(run=chosen)
                     full = sub.notnull().all("run")
                     _band(
@@ -275,7 +285,7 @@ def compare(
                         "--" if is_control else "-",
                     )
             if row == 0:
-                ax.set_title(text, fontsize="small")
+                ax.set_title(f"{text}\n({_counts(counts)})", fontsize="small")
             if row == len(variables) - 1:
                 ax.set_xlabel(label(ds[axis], axis), fontsize="small")
             ax.set_ylabel(label(ds[var], var, 30), fontsize="small")

@@ -170,6 +170,43 @@ def test_curves_say_how_many_runs_each_line_rests_on_and_what_the_band_is(
     assert "Q1–Q3" in seen["title"]
 
 
+def test_compare_titles_give_each_columns_run_counts(tmp_path, monkeypatch):
+    """The legend is the figure's, so the run counts go in the column titles: 10 seeds in one
+    group and 5 in another may not read as one count."""
+    from analysis import figures
+
+    frac = np.tile(np.linspace(0.0, 0.4, 5), (7, 1))
+    ds = xr.Dataset(
+        {
+            "dissolved_fraction": (("run", "iteration"), frac),
+            "k0": (("run", "iteration"), 0.8 - frac, {"units": "1"}),
+        },
+        coords={
+            "run": np.arange(7),
+            "iteration": np.arange(5),
+            "shape": ("run", ["disk"] * 4 + ["square"] * 3),
+            "kind": ("run", ["p", "q", "p", "q", "p", "p", "q"]),
+        },
+    )
+    path = tmp_path / "gathered.nc"
+    ds.to_netcdf(path)
+    seen, save = {}, figures._save
+
+    def keep(fig, out, **kw):
+        seen["titles"] = [ax.get_title() for ax in fig.axes if ax.get_title()]
+        seen["legend"] = [t.get_text() for legend in fig.legends for t in legend.get_texts()]
+        return save(fig, out, **kw)
+
+    monkeypatch.setattr(figures, "_save", keep)
+    spec = {"kind": "compare", "variables": ["k0"], "by": ["shape"], "hue": "kind", "step": 0.1}
+    assert main(["figure", json.dumps(spec), str(path), str(tmp_path / "c.png")]) == 0
+    assert seen["titles"] == [
+        "shape=disk\n(2 runs each)",
+        "shape=square\n(kind=p: 2 runs, kind=q: 1 run)",
+    ]
+    assert seen["legend"] == ["kind=p", "kind=q"]
+
+
 def test_every_argument_of_every_command_has_help():
     import argparse
 

@@ -27,8 +27,8 @@ figures:
       fraction, one colour per preparation; solid the dissolution runs, dashed their
       no-dissolution controls. Lines are the mean over seeds, bands the inter-quartile range
       over seeds (Q1 to Q3), both drawn only where every seed of the line is defined; the
-      legend gives the number of seeds of each line, crosses mark records whose relaxation
-      did not converge.
+      title of each column gives the number of seeds of its lines, crosses mark records
+      whose relaxation did not converge.
     variables: [k0, vertical_strain, compacity, contacts_ud]
     axis: scheduled_fraction
     step: 0.02

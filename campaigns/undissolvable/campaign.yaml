@@ -26,8 +26,8 @@ figures:
       dissolved fraction, one column per shape, dissolvable fraction and preparation, one
       colour per undissolvable shape (80-gon polygon or exact disk). Lines are the mean over
       seeds, bands the inter-quartile range over seeds (Q1 to Q3), both drawn only where every
-      seed of the line is defined; the legend gives the number of seeds of each line, crosses
-      mark records whose relaxation did not converge.
+      seed of the line is defined; the title of each column gives the number of seeds of its
+      lines, crosses mark records whose relaxation did not converge.
     variables: [k0, vertical_strain, compacity, contacts_ud]
     axis: dissolved_fraction
     step: 0.02
