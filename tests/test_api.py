@@ -6,17 +6,16 @@ import pytest
 
 import pfdem
 
+SMALL = {
+    "case_params.sample.grains": 12,
+    "case_params.radius_step": 0.05,
+    "case_params.target_dissolved": 0.3,
+}
+"""A disk-dissolution run of a few seconds."""
+
 
 def test_a_case_runs_from_python_into_a_run_file_it_opens(tmp_path):
-    config = pfdem.defaults(
-        "disk_dissolution",
-        "quick",
-        {
-            "case_params.sample.grains": 12,
-            "case_params.radius_step": 0.05,
-            "case_params.target_dissolved": 0.3,
-        },
-    )
+    config = pfdem.defaults("disk_dissolution", "quick", SMALL)
     run = pfdem.run(config, tmp_path / "disks.nc")
     assert run.sizes["iteration"] > 1 and run.attrs["case"] == "disk_dissolution"
     assert pfdem.load_config(run.attrs["config"]) == config
@@ -30,15 +29,7 @@ def test_a_run_stopped_after_its_first_checkpoint_resumes_from_python(tmp_path):
     (as a kill leaves it) to the same records as a run from start to end, bit for bit."""
     from pfdem import driver
 
-    config = pfdem.defaults(
-        "disk_dissolution",
-        "quick",
-        {
-            "case_params.sample.grains": 12,
-            "case_params.radius_step": 0.05,
-            "case_params.target_dissolved": 0.3,
-        },
-    )
+    config = pfdem.defaults("disk_dissolution", "quick", SMALL)
     whole = pfdem.run(config, tmp_path / "whole.nc")
     case = pfdem.case("disk_dissolution")
     driver.start(case, config, case.build(config), tmp_path / "cut.nc", {})

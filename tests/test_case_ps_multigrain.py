@@ -101,6 +101,12 @@ def test_mass_is_conserved_by_every_iteration(short_run):
     assert records[-1]["vertical_strain"] > 0
 
 
+def _grain_fields(state, ctx) -> np.ndarray:
+    """Each grain's own η (G, N), split from the shared phase variables."""
+    c = state.sources.colouring
+    return pressure.split(state.sources.fields.eta, c.variable, c.centre, c.reach, ctx.x)
+
+
 def test_shared_variables_never_hold_two_touching_grains(short_run):
     """For every state: the colouring is proper (no conflicting pair shares a variable), the
     variables are fewer than the grains, and the supports (η > 1e-6) of two grains of one
@@ -121,13 +127,7 @@ def test_shared_variables_never_hold_two_touching_grains(short_run):
         same = state.sources.colouring.variable[:, None] == state.sources.colouring.variable[None]
         np.fill_diagonal(conflict, False)
         assert not np.any(conflict & same)
-        eta_g = pressure.split(
-            state.sources.fields.eta,
-            state.sources.colouring.variable,
-            state.sources.colouring.centre,
-            state.sources.colouring.reach,
-            ctx.x,
-        )
+        eta_g = _grain_fields(state, ctx)
         np.testing.assert_array_equal(
             pressure.merge(eta_g, state.sources.colouring.variable), state.sources.fields.eta
         )
@@ -150,13 +150,7 @@ def test_fields_follow_the_grains(short_run):
     config, states = short_run
     ctx = ps.mesh(states[-1], config).ctx
     for state in states[1:]:
-        eta_g = pressure.split(
-            state.sources.fields.eta,
-            state.sources.colouring.variable,
-            state.sources.colouring.centre,
-            state.sources.colouring.reach,
-            ctx.x,
-        )
+        eta_g = _grain_fields(state, ctx)
         polygons = dem.world_vertices(state.grains)
         for g, e in enumerate(eta_g):
             found = pf_to_dem.extract(pf.to_image(ctx, e), ctx.xs, ctx.ys, 80)
