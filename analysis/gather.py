@@ -26,7 +26,7 @@ import xarray as xr
 
 from pfdem.io import netcdf
 from pfdem.io.netcdf import open_run
-from pfdem.version import __version__
+from pfdem.version import __version__, provenance
 
 
 def series(run: xr.Dataset) -> xr.Dataset:
@@ -54,10 +54,11 @@ def gather(
     for name, values in parameters.items():
         if len(values) != len(paths):
             raise ValueError(f"parameter {name!r} has {len(values)} values for {len(paths)} runs")
-    runs, first = [], None
+    runs, first, run_attrs = [], None, []
     for path in paths:
         run = open_run(path)
         first = first if first is not None else run
+        run_attrs.append(dict(run.attrs))
         runs.append(series(run).assign_coords(iteration=np.arange(run.sizes["iteration"])))
     out = xr.concat(runs, dim="run", join="outer", combine_attrs="drop")
     out = out.assign_coords(run=np.arange(len(paths)))
@@ -73,10 +74,13 @@ def gather(
             out[name].attrs = {**about, "long_name": f"{about['long_name']} ({key})"}
     case = first.attrs.get("case", "unknown")
     created = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
-    out.attrs = netcdf.cf_attributes(
-        title or f"pfdem runs of case {case}",
-        f"{created} {len(paths)} run files gathered by pfdem {__version__} (analysis gather)",
-    )
+    out.attrs = {
+        **netcdf.cf_attributes(
+            title or f"pfdem runs of case {case}",
+            f"{created} {len(paths)} run files gathered by pfdem {__version__} (analysis gather)",
+        ),
+        "platforms": "\n".join(platforms(run_attrs)),
+    }
     out.encoding = {}
     for coord in out.coords.values():
         if coord.dtype.kind in "OU":  # text as CF character arrays, not netCDF-4 strings
@@ -89,6 +93,19 @@ def gather(
         out[name].attrs = next(r[name].attrs for r in runs if name in r)
         out[name].encoding = {}
     return out
+
+
+def platforms(attrs: Sequence[Mapping]) -> list[str]:
+    """The distinct platforms (sources, system, CPU, compile target, libraries) that run files
+    with global attributes ``attrs`` were computed on, one line each; a run file older than
+    this record counts as "unrecorded"."""
+    keys = tuple(provenance())
+    return sorted(
+        {
+            "; ".join(f"{k} {a[k]}" for k in keys) if all(k in a for k in keys) else "unrecorded"
+            for a in attrs
+        }
+    )
 
 
 def on_axis(

@@ -80,6 +80,20 @@ class Results:
                 self._attrs[campaign] = dict(run.attrs)
         return self._attrs[campaign]
 
+    def platforms(self) -> dict[str, list[str]]:
+        """Each platform the gathered runs were computed on (a line of the gathered files'
+        ``platforms``) and the campaigns whose runs it computed."""
+        names = (
+            sorted(p.parent.name for p in self.folder.glob("*/gathered.nc")) if self.folder else []
+        )
+        out: dict[str, list[str]] = {}
+        for name in sorted(set(names) | set(self._data)):
+            ds = self.gathered(name)
+            lines = str(ds.attrs.get("platforms", "unrecorded")) if ds is not None else ""
+            for line in filter(None, lines.split("\n")):
+                out.setdefault(line, []).append(name)
+        return out
+
 
 def _select(ds: xr.Dataset, select: dict | None) -> xr.Dataset:
     keep = np.ones(ds.sizes["run"], bool)
@@ -1139,9 +1153,14 @@ def markdown(
             "runs the verdicts show what the rules give, not a reproduction."
         ),
         "",
-        "## pfdem's findings",
+        "The runs were computed on (runs agree bit for bit only on one platform: "
+        "`docs/campaigns.md`, *Reproducibility*):",
         "",
     ]
+    lines += [
+        f"- {cell(line)} ({', '.join(names)})" for line, names in results.platforms().items()
+    ] or ["- no gathered campaign"]
+    lines += ["", "## pfdem's findings", ""]
     found = findings(rows, results)
     lines += [f"- {f}" for f in found] or ["- None of pfdem's findings shows in these runs."]
     lines += ["", "## The claims", "", "| " + " | ".join(HEAD) + " |", "|" + "---|" * len(HEAD)]

@@ -203,11 +203,14 @@ def test_the_module_writes_no_verdict_and_no_cause():
 
 def test_the_document_names_its_source_and_counts_its_verdicts():
     doc = reproduction.load_claims()
-    results = reproduction.Results(data={"acid": _acid(square_strain=0.7)})
+    acid = _acid(square_strain=0.7)
+    acid.attrs["platforms"] = "cpu A\ncpu B"  # runs from two machines
+    results = reproduction.Results(data={"acid": acid})
     rows = reproduction.evaluate(doc, results)
     about = {"commit": "abc1234", "profile": "quick", "date": "2026-12-22"}
     text = reproduction.markdown(rows, doc, about, results)
     assert "pfdem commit `abc1234`" in text and "**quick** profile" in text
+    assert "- cpu A (acid)\n- cpu B (acid)" in text
     assert "**Squares compact less than disks at 15 %**" in text
     assert "440 µm" in text and "200 grains" in text and "G*" in text
     total = sum(reproduction.counts(rows).values())

@@ -15,6 +15,7 @@ from conftest import rewrite_member
 from pfdem.dem import disks
 from pfdem.io import checkpoint, netcdf, schema
 from pfdem.state import Contacts, Grains
+from pfdem.version import provenance
 
 
 def make_run(path, n_grains=3):
@@ -53,6 +54,8 @@ def test_run_file_round_trip(tmp_path):
     run = netcdf.open_run(path)
     assert run.attrs["seed"] == 7 and run.attrs["case"] == "disk_dissolution"
     assert run.attrs["config"] == "case: disk_dissolution\n" and run.attrs["pfdem_version"]
+    here = provenance()  # what the numbers depend on beyond the config, recorded
+    assert {k: run.attrs[k] for k in here} == here and "numba=" in here["libraries"]
     np.testing.assert_array_equal(run["k0"].values, [r["k0"] for r in records])
     assert run["converged"].dtype.kind == "i"
     np.testing.assert_allclose(run["vertices"][0].values, vertices[0], rtol=1e-7)

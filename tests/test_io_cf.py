@@ -11,6 +11,7 @@ from conftest import TINY, pfdem
 from analysis.gather import gather
 from pfdem import cli, resolution
 from pfdem.io import netcdf
+from pfdem.version import provenance
 
 COLUMNS = {
     "seed": "run.seed",
@@ -123,6 +124,8 @@ def test_gathered_file_is_cf_tidy(runs):
     ds = xr.load_dataset(runs[1])
     assert ds.attrs["Conventions"] == netcdf.CONVENTIONS and ds.attrs["references"]
     assert "3 run files gathered" in ds.attrs["history"]
+    (platform,) = ds.attrs["platforms"].split("\n")  # three runs of this machine: one line
+    assert f"cpu {provenance()['cpu']}" in platform and "unrecorded" not in platform
     assert ds["seed"].attrs["units"] == "1" and "(run.seed)" in ds["seed"].attrs["long_name"]
     assert ds["grains"].attrs["long_name"].endswith("(case_params.sample.grains)")
     for text in ("path", "preparation"):  # character arrays, not vlen strings

@@ -56,7 +56,7 @@ from pfdem.io.schema import (
     Y,
     var,
 )
-from pfdem.version import __version__
+from pfdem.version import __version__, provenance
 
 REFERENCES = (
     "Sac-Morane A., Veveakis M., Rattez H. (2024) A Phase-Field Discrete Element Method to "
@@ -174,6 +174,7 @@ def create(
         "pfdem_version": __version__,
         "seed": int(seed),
         "created": created,
+        **provenance(),
         "config": config_yaml,
     }
     about = _attrs("parameters")
