@@ -1,32 +1,12 @@
 """Andrade creep estimators for a strain series ε(t): ``paper``, ``loglog`` and ``free``.
 
 Pressure solution compacts a granular sample like Andrade creep, ε ∝ t^{1/3} in the long run
-(paper §4). The paper never fitted an exponent; three estimators are offered, each returning
-an :class:`AndradeFit` (name, values, 95 % intervals, window, warnings):
-
-:func:`paper`
-    The paper's post-processing (PFDEM_ACS ``PostProcess/postprocess.py``): the slope is held
-    at m = 1/3 and log k = mean over the window of (log ε − ⅓ log t), so ε = k·t^{1/3}. The
-    window is by **records**, as in the original loop ``if i > 0.2*len(L_t)``: the samples of
-    index i > skip·N (N records in the whole series, skip = 0.2), keeping only ε > 0, t > 0.
-    The interval on k is the Student-t interval of that mean (N_w − 1 degrees of freedom).
-:func:`loglog`
-    Least-squares line log ε = log k + m·log t, no ε₀, on the same window as ``paper`` by
-    default (``skip_fraction``); the intervals on m and log k are Student t on the regression
-    slope and intercept (N_w − 2 degrees of freedom). Warns, like ``free``, when the window
-    spans less than a decade in t.
-:func:`free`
-    Non-linear least squares ε = ε₀ + k·t^m with 0 < m ≤ 1 (:func:`scipy.optimize.curve_fit`
-    with bounds) on a window by **time span**: t ≥ (1 − late)·t_max, late = 0.5 (the late
-    half). The intervals are Student t (N_w − 3 degrees of freedom) on a sandwich (HC1)
-    estimate of the parameter covariance, which keeps its level when the noise grows with ε as
-    a multiplicative one does (the delta method carries it to k). ε₀ trades off against m, so
-    this fit warns (:class:`AndradeWarning`, also listed in ``warnings``) when its window spans
-    less than a decade in t, when an interval is wider (high − low) than its value, when m ends
-    on a bound, or when the covariance is not finite.
-
-Logarithms are natural here; the paper's log₁₀ gives the same k. ``residual_rms`` is the
-rms of ε − law(t) over the window for all three, so they compare in strain units.
+(paper §4). The paper never fitted an exponent, so three estimators are offered, each returning
+an :class:`AndradeFit` (name, values, 95 % intervals, window, warnings): :func:`paper` holds
+m = 1/3 as the paper's post-processing does, :func:`loglog` fits a line in log–log, and
+:func:`free` fits ε₀ + k·t^m. Logarithms are natural; the paper's log₁₀ gives the same k.
+``residual_rms`` is the rms of ε − law(t) over the window for all three, so they compare in
+strain units.
 
 ===========  ===================================================================
 symbol       meaning
@@ -164,8 +144,10 @@ def _result(name, t, eps, k, m, eps0, k_bounds, m_bounds, confidence, rule, note
 
 
 def paper(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> AndradeFit:
-    """The paper's estimator: m = 1/3 and log k = mean(log ε − ⅓ log t) after the first
-    ``skip_fraction`` of the records.
+    """The paper's estimator (PFDEM_ACS ``PostProcess/postprocess.py``): m = 1/3 and
+    log k = mean(log ε − ⅓ log t), so ε = k·t^{1/3}, over a window by **records**, as in the
+    original loop ``if i > 0.2*len(L_t)``: the samples of index i > skip·N with ε > 0, t > 0.
+    The interval on k is the Student-t interval of that mean (N_w − 1 degrees of freedom).
 
     Parameters
     ----------
@@ -186,11 +168,11 @@ def paper(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> Andra
 
 def loglog(t, eps, skip_fraction: float = 0.2, confidence: float = 0.95) -> AndradeFit:
     """Least-squares slope m and intercept log k of log ε against log t after the first
-    ``skip_fraction`` of the records (the paper's window by default); warns when the window
-    spans less than a decade.
+    ``skip_fraction`` of the records (the paper's window by default), no ε₀; warns when the
+    window spans less than a decade in t.
 
     Parameters are those of :func:`paper`; ``confidence`` is the level of the Student-t
-    intervals on the slope m and the intercept log k.
+    intervals (N_w − 2 degrees of freedom) on the slope m and the intercept log k.
     """
     t, eps, rule = _after_skip(t, eps, skip_fraction, needed=3)
     line = stats.linregress(np.log(t), np.log(eps))
@@ -228,8 +210,15 @@ def _sandwich(tau: np.ndarray, residual: np.ndarray, kk: float, m: float) -> np.
 
 
 def free(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> AndradeFit:
-    """ε₀, k and m of ε = ε₀ + k·t^m, 0 < m ≤ 1, fitted to the samples with
-    t ≥ (1 − late_fraction)·t_max.
+    """ε₀, k and m of ε = ε₀ + k·t^m, 0 < m ≤ 1 (:func:`scipy.optimize.curve_fit` with
+    bounds), fitted to the samples with t ≥ (1 − late_fraction)·t_max: a window by **time span**.
+
+    The intervals are Student t (N_w − 3 degrees of freedom) on a sandwich (HC1) estimate of
+    the parameter covariance, which keeps its level when the noise grows with ε as a
+    multiplicative one does (the delta method carries it to k). ε₀ trades off against m, so
+    the fit warns (:class:`AndradeWarning`, also listed in ``warnings``) when its window spans
+    less than a decade in t, when an interval is wider (high − low) than its value, when m
+    ends on a bound, or when the covariance is not finite.
 
     Parameters
     ----------

@@ -48,7 +48,10 @@ def test_strain_grows_monotonically_and_mass_is_conserved(short_run):
     total = np.array([r["mass_total"] for r in records])
     drift = np.max(np.abs(total - total[0])) / total[0]
     assert drift <= 1e-8, drift
-    assert records[-1]["solute_integral"] > 0  # the contact dissolved into solute
+    # the contact dissolved into solute: what η lost is what c gained, and it is not nothing
+    lost = records[0]["eta_integral"] - records[-1]["eta_integral"]
+    gained = records[-1]["solute_integral"] - records[0]["solute_integral"]
+    assert gained == pytest.approx(lost, rel=1e-6) and lost > 1e-6 * records[0]["eta_integral"]
 
 
 def test_without_move_out_the_solute_stays_where_it_was(short_run):

@@ -184,7 +184,8 @@ def test_paper_levels_halve_the_step_with_the_contact_energy():
     base = dataclasses.replace(UNIT, mode="pressure_solution", solute_diffusivity=1e-11)
     ctx, fields, sources, _ = _two_grains(61, base, tilt_scale=0.0)
     unit_energy = pf.contact_energy(fields, dataclasses.replace(sources, tilt=1.0), base)
-    assert unit_energy > 0.0
+    twice = pf.contact_energy(fields, dataclasses.replace(sources, tilt=2.0), base)
+    assert unit_energy > 0.0 and twice == pytest.approx(2 * unit_energy, rel=1e-12)
     dt0 = 1e-3
     params = dataclasses.replace(
         base,

@@ -1,43 +1,28 @@
 """Polygon–polygon contacts: supports, crests and the common-plane search (:func:`polygon_pair`).
 
-Polygon contacts: the supports A (of i along n) and B (of j along −n) are found by hill
-climbing over all vertices in each grain's body frame (the query direction is rotated into
-the body frame, so world vertices are never built), warm-started from the previous step.
-The common plane is chosen among the five candidates of the fast method of Nezami et al.
-(2004) — the plane normal to AB and the four edges adjacent to A and B — by the defining
-property of the common plane (Cundall 1988): the one with the largest gap, i.e. the
-smallest overlap δ(n) = max_i x·n − min_j x·n, measured with the supports along each
-candidate; this is repeated from the winner until it stays (each round goes downhill, so a
-trial normal far off, after a pair has been apart, still ends at the plane). Against a
-sharp corner (a square's) the two edges at each support are not enough: the corner's own
-edges are far from n, and when the plane is an edge of the other grain with its support at
-the wrong end, the edge beyond the other end is never tried and the search stops at a wrong
-local minimum (a square's corner against an 80-gon: 12 % of the contacts along an approach,
-δ off by up to 4 µm); a third edge per grain, beyond the higher neighbour of the support,
-closes that gap (``wide``). Choosing by
-angle alone (the original rule) picks the wrong edge once the grains overlap: inside one
-normal cone the AB direction maximises the overlap. δ ≤ 0 along any candidate is a
-separating axis (no contact). Each candidate pushes at the vertex that penetrates it, the
-exact gradient of the Hertz energy; the deepest vertex and the winning plane are blended
-over the smoothing length τ (C¹, exact beyond τ), so the torque does not jump when they
-change, and a face of many collinear vertices acts through its corners
-(:func:`polygon_pair`). Wall contacts blend the deepest vertices the same way. A contact
-whose search ended on one plane keeps it, scored alone (one climb instead of the search)
-until the motion since may have brought a plane that could take over within τ of it: the
-same result, bit for bit.
+The supports A (of i along n) and B (of j along −n) are found by hill climbing over all
+vertices in each grain's body frame (the query direction is rotated into the body frame, so
+world vertices are never built), warm-started from the previous step. The common plane is
+chosen among the candidates of the fast method of Nezami et al. (2004) — the plane normal to
+AB and the edges adjacent to A and B, plus a third edge per grain beyond the higher neighbour
+of the support (``wide``: without it a sharp corner's search stops at a wrong local minimum)
+— by the defining property of the common plane (Cundall 1988): the smallest overlap
+δ(n) = max_i x·n − min_j x·n, repeated from the winner until it stays (each round goes
+downhill). Choosing by angle alone (the original rule) picks the wrong edge once the grains
+overlap. δ ≤ 0 along any candidate is a separating axis (no contact).
 
-τ = max(contact_smoothing·R*, overlap_smoothing·f·δ), δ the contact's overlap at the previous
-step and f = (L/ρ)²/6 of the grain with the larger one (L its longest side, ρ its radius of
-gyration: 1 for a square, 0.002 for an 80-gon). The second part keeps a face pressed flat
-stable: where the force moves from one end of a side to the other, the tilt meets a torque
-stiffness of about F·L²/τ, so ω_rock/ω_n ≈ √(4f·δ/τ); with τ a fixed fraction of R* a square
-lying on a wall rocked at the stability limit of the integrator (period ≈ 3 steps) and
-never settled. Two squares face to face rock against each other with half the inertia,
-√2 faster: at overlap_smoothing 0.05 (ω_rock/ω_n ≈ 12.6 for the pair) squares pressed face
-to face in the oedometer (ω_n·dt ≈ 0.2) rocked at a period of two steps for ever and held
-the unbalanced force of a 300-grain sample at 1.5e-2; the default 0.25 (≈ 5.7) leaves a
-margin of 1.6 to the limit ω·dt = 2 and the sample relaxes to 7e-6. L is the longest face
-(:func:`pfdem.dem.engine._longest_face`), also on the contour of a dissolved square.
+Each candidate pushes at the vertex that penetrates it, the exact gradient of the Hertz
+energy; the deepest vertex and the winning plane are blended over the smoothing length
+τ = max(contact_smoothing·R*, overlap_smoothing·f·δ) (C¹, exact beyond τ), so the torque does
+not jump when they change, and a face of many collinear vertices acts through its corners.
+δ is the contact's overlap at the previous step and f = (L/ρ)²/6 of the grain with the larger
+one (L its longest face, :func:`pfdem.dem.engine._longest_face`; ρ its radius of gyration:
+1 for a square, 0.002 for an 80-gon): the second part keeps a face pressed flat from rocking
+at the integrator's stability limit. Wall contacts blend the deepest vertices the same way. A
+contact whose search ended on one plane keeps it, scored alone (one climb instead of the
+search), until the motion since may have brought a plane that could take over within τ of
+it: the same result, bit for bit. The measurements behind the third edge and τ are in
+docs/measurements.md (*Polygon contacts*).
 """
 
 from __future__ import annotations
