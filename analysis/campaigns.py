@@ -160,6 +160,7 @@ def reproduction_inputs(campaign: dict) -> list[str]:
         ["gathered.nc"]
         + (["summary.json"] if "summary" in spec else [])
         + (["andrade.json", "pictures/andrade.png"] if "andrade" in spec else [])
+        + (["pictures/configuration.png"] if "configuration" in spec else [])
         + [f"figures/{f['name']}.png" for f in spec.get("figures", []) if "paper" in f]
     )
 

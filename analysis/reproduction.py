@@ -1015,14 +1015,33 @@ class Figure:
     paper_caption: str
 
 
+#: pfdem's captions of the pictures of a campaign's first run (``pictures/NAME.png``)
+PICTURES = {
+    "configuration": "The first run of the campaign (1 run): grain outlines, solute and η = ½ "
+    "lines and normal-force chains of the built sample (left) and of the last snapshot "
+    "(right), on the same axes.",
+    "andrade": "The first run of the campaign (1 run): vertical strain against time (log–log) "
+    "with the three Andrade estimators of `analysis.andrade` (paper: m held at 1/3; loglog; "
+    "free: ε₀ + k·t^m), each drawn over its own window with its values and 95 % interval in "
+    "the legend; right, the grain (Σ∫η), solute (∫c) and total quantities over the initial "
+    "total.",
+}
+
+
 def figures(results: Path, campaigns: Path = CAMPAIGNS) -> list[Figure]:
-    """Every campaign figure with a paper counterpart that exists under ``results``."""
+    """Every campaign figure and first-run picture with a paper counterpart that exists
+    under ``results``."""
     out = []
     for definition in sorted(campaigns.glob("*/campaign.yaml")):
         spec = yaml.safe_load(definition.read_text())
         name = definition.parent.name
-        for entry in spec.get("figures", []):
-            path = results / name / "figures" / f"{entry['name']}.png"
+        pictures = [
+            {"name": key, "caption": caption, "paper": spec[key]["paper"], "folder": "pictures"}
+            for key, caption in PICTURES.items()
+            if (spec.get(key) or {}).get("paper")
+        ]
+        for entry in spec.get("figures", []) + pictures:
+            path = results / name / entry.get("folder", "figures") / f"{entry['name']}.png"
             paper = entry.get("paper") or {}
             if paper and path.is_file():
                 out.append(

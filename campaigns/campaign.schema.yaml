@@ -147,5 +147,12 @@ properties:
   pictures:
     type: boolean
     description: configuration, force-chain picture and movie of the first run
+  configuration:
+    type: object
+    description: the paper's counterpart of the first run's configuration picture (needs pictures)
+    properties:
+      paper: {$ref: "#/$defs/paper"}
+    required: [paper]
+    additionalProperties: false
 required: [case, columns, profiles]
 additionalProperties: false

@@ -325,3 +325,20 @@ def test_the_exact_disk_choice_pairs_seeds_and_turns_with_the_offset():
     assert at15 == [stats.EQUIVALENT] * 4  # 0.015 at 15 %, inside the margin of 0.02
     for x in ("0.3", "0.6"):  # 0.03 and 0.06, beyond the margin
         assert [r.verdict for r in rows if r.at.endswith(x)] == [stats.DIFFERENT] * 4
+
+
+def test_the_figures_are_the_campaigns_with_a_paper_counterpart_that_exist(tmp_path):
+    """A campaign figure or first-run picture stands for a paper figure when its campaign
+    says which; only the files that exist are shown."""
+    for part in ("figures/strain.png", "pictures/andrade.png", "pictures/configuration.png"):
+        (tmp_path / "pressure_solution" / part).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "pressure_solution" / part).touch()
+    (tmp_path / "pressure_solution_multigrain" / "pictures").mkdir(parents=True)
+    (tmp_path / "pressure_solution_multigrain" / "pictures" / "configuration.png").touch()
+    shown = {f.key: f.paper_figure for f in reproduction.figures(tmp_path)}
+    assert shown == {
+        "pressure_solution/strain": "Figs. 15, 17 and 18",
+        "pressure_solution/andrade": "Figs. 15 and 18",
+        "pressure_solution/configuration": "Fig. 14",
+        "pressure_solution_multigrain/configuration": "Fig. 19",
+    }

@@ -56,3 +56,10 @@ andrade:
       facilitate the curve reading): a) A decrease in the grain quantity leads to an increase in
       the solute one. b) The conservation of the mass is verified.
 pictures: true
+configuration:
+  paper:
+    figure: Fig. 14
+    caption: >
+      Pressure solution phenomena between two grains. For each time, the upper plot
+      represents the position of the grains and the solute concentration whereas the lower
+      plots represent the phase-field variable of each grain.

@@ -55,3 +55,10 @@ andrade:
       strain with time. / Evolution of the grains and solute quantities. a small loss of mass
       (because of the grain displacement and detection algorithms) is detected.
 pictures: true
+configuration:
+  paper:
+    figure: Fig. 19
+    caption: >
+      Pressure solution phenomena between multiple grains. For each time, the left plot
+      represents the position of the grains and the solute concentration whereas the right
+      plots represent the sum of the phase-field variables of each grain.
