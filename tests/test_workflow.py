@@ -40,7 +40,7 @@ def test_lint():
 
 def _expected_jobs(profile_file: str) -> dict[str, int]:
     """The jobs of each rule a campaign set plans, counted from its campaigns' definitions and
-    run sheets: one resolve_config and simulate per row of the profile, one figure per figure,
+    run sheets: one simulate per row of the profile, one figure per figure,
     the summary, Andrade and picture rules where declared, one reproduction."""
     chosen = yaml.safe_load((ROOT / "campaigns" / profile_file).read_text())
     jobs = dict.fromkeys(["all", "reproduction"], 1)
@@ -51,13 +51,12 @@ def _expected_jobs(profile_file: str) -> dict[str, int]:
             "run_sheet": 1,
             "gather": 1,
             "figure": len(spec.get("figures", [])),
-            "resolve_config": sum(r.split("\t")[0] == chosen["profile"] for r in rows),
+            "simulate": sum(r.split("\t")[0] == chosen["profile"] for r in rows),
             "summary": int("summary" in spec),
             "andrade": int("andrade" in spec),
             "configuration": int(bool(spec.get("pictures"))),
             "movie": int(bool(spec.get("pictures"))),
         }
-        count["simulate"] = count["resolve_config"]
         for rule, n in count.items():
             jobs[rule] = jobs.get(rule, 0) + n
     return {rule: n for rule, n in jobs.items() if n}

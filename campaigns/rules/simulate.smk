@@ -1,26 +1,7 @@
-# One run: resolve its config from the case defaults, the campaign profile and its sheet row,
-# then run it. The sheet is an input (ancient: only the values of a run's own row, passed as
-# params, re-trigger that run when edited).
-
-
-rule resolve_config:
-    input:
-        sheet=ancient("campaigns/{campaign}/runs.tsv"),
-        definition=ancient("campaigns/{campaign}/campaign.yaml"),
-    output:
-        f"{RESULTS}/{{campaign}}/runs/{{run}}/config.yaml",
-    params:
-        case=lambda wc: campaign(wc)["definition"]["case"],
-        sets=set_arguments,
-    conda:
-        "../envs/pfdem.yaml"
-    log:
-        "logs/{campaign}/{run}/config.log",
-    resources:
-        runtime=2,
-        mem_mb=300,
-    shell:
-        "pfdem defaults {params.case:q} {params.sets} > {output:q} 2> {log:q}"
+# One run, one job: resolve its config from the case defaults, the campaign profile and its
+# sheet row (config.yaml, kept beside the run), then start or resume it. The sheet and the
+# definition are inputs shared by every run of the campaign and ancient: only the values of a
+# run's own row, passed as params, re-trigger that run when edited.
 
 
 rule simulate:
@@ -30,11 +11,15 @@ rule simulate:
     # but those after the last checkpoint. working/config.yaml is the config its run was
     # started with: a run of an edited config starts again in an emptied working/.
     input:
-        f"{RESULTS}/{{campaign}}/runs/{{run}}/config.yaml",
+        sheet=ancient("campaigns/{campaign}/runs.tsv"),
+        definition=ancient("campaigns/{campaign}/campaign.yaml"),
     output:
-        f"{RESULTS}/{{campaign}}/runs/{{run}}/run.nc",
+        config=f"{RESULTS}/{{campaign}}/runs/{{run}}/config.yaml",
+        run=f"{RESULTS}/{{campaign}}/runs/{{run}}/run.nc",
     params:
-        working=lambda wildcards, output: Path(output[0]).parent / "working",
+        case=lambda wc: campaign(wc)["definition"]["case"],
+        sets=set_arguments,
+        working=lambda wildcards, output: Path(output.run).parent / "working",
     conda:
         "../envs/pfdem.yaml"
     log:
@@ -46,9 +31,10 @@ rule simulate:
         runtime=profile_resource("runtime", 60),
         mem_mb=profile_resource("mem_mb", 2000),
     shell:
-        "if ! cmp -s {input:q} {params.working:q}/config.yaml; then "
+        "pfdem defaults {params.case:q} {params.sets} > {output.config:q} 2> {log:q} && "
+        "if ! cmp -s {output.config:q} {params.working:q}/config.yaml; then "
         "rm -rf {params.working:q} && mkdir -p {params.working:q} "
-        "&& cp {input:q} {params.working:q}/config.yaml; fi && "
+        "&& cp {output.config:q} {params.working:q}/config.yaml; fi && "
         "NUMBA_NUM_THREADS=1 OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 "
-        "pfdem run {input:q} -o {params.working:q}/run.nc --resume --quiet > {log:q} 2>&1 "
-        "&& ln -f {params.working:q}/run.nc {output:q}"
+        "pfdem run {output.config:q} -o {params.working:q}/run.nc --resume --quiet >> {log:q} 2>&1 "
+        "&& ln -f {params.working:q}/run.nc {output.run:q}"
