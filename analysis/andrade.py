@@ -279,3 +279,28 @@ def free(t, eps, late_fraction: float = 0.5, confidence: float = 0.95) -> Andrad
         rule,
         notes,
     )
+
+
+def local_slope(t, eps, decades: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
+    """The local log–log slope d log ε / d log t: the least-squares slope over the samples in
+    the ``decades`` of time that end at each sample (ε > 0, t > 0; from the first sample
+    whose window is full). An exponent read as one number hides its drift: a creep curve
+    that is not yet Andrade's shows a slope that still falls with time.
+
+    Parameters
+    ----------
+    t : (N,) float, s
+    eps : (N,) float, 1
+    decades : width of the window in decades of time.
+
+    Returns the window ends (M,) in s and the slopes (M,) in 1.
+    """
+    t, eps = _series(t, eps)
+    keep = (t > 0) & (eps > 0)
+    x, y = np.log(t[keep]), np.log(eps[keep])
+    width = decades * np.log(10.0)
+    first = np.searchsorted(x, x - width, side="left")  # each window's first sample
+    full = (x - width >= x[0]) & (np.arange(x.size) - first >= 2)
+    sums = [np.concatenate([[0.0], np.cumsum(v)]) for v in (np.ones_like(x), x, y, x * x, x * y)]
+    n, sx, sy, sxx, sxy = (c[1:][full] - c[first[full]] for c in sums)
+    return np.exp(x[full]), (n * sxy - sx * sy) / (n * sxx - sx * sx)

@@ -420,7 +420,7 @@ claims:
   where: §4, Fig. 15
   paper: the vertical strain evolves with the cube root of time; the slope 1/3 is verified for long times
   kind: result
-  statistic: local log–log slope of the strain over the last decade of time, the Table 2 run
+  statistic: local log–log slope of the strain over the last decade of time, the Table 2 run, with its slope's HAC interval (the residuals are serially correlated); the slope against time is in the Andrade picture
   compute: {name: andrade, campaign: pressure_solution, select: {overlap: 0.1, chi: 0.5, kappa_c: 5.0e-11, separation: false, move_out: true}, expect: 0.3333333333, decades: 1.0}
   campaign: pressure_solution
   runs: the Table 2 run (a decade needs t_end ≥ 10·t_start)

@@ -724,14 +724,26 @@ def _save(fig, out: str | Path, rect=(0, 0, 1, 1)) -> Path:
 
 def creep(run: xr.Dataset, fits: dict, out: str | Path) -> Path:
     """Vertical strain against time in log-log with the three Andrade laws of
-    :mod:`analysis.andrade` on their windows, values in the legend (left), and the grain,
-    solute and total quantities normalised by the initial total (right).
+    :mod:`analysis.andrade` on their windows, values in the legend (left), the local
+    log–log slope against time beside 1/3 and 2/5 (middle), and the grain, solute and total
+    quantities normalised by the initial total (right).
 
     ``fits`` maps ``paper``, ``loglog`` and ``free`` to :class:`~analysis.andrade.AndradeFit`
     fields as a dict (the JSON of ``python -m analysis andrade``)."""
-    fig = Figure(figsize=(10, 4))
-    left, right = fig.subplots(1, 2)
+    from analysis.andrade import local_slope
+
+    fig = Figure(figsize=(15, 4))
+    left, middle, right = fig.subplots(1, 3)
     t, eps = run["time"].values, run["vertical_strain"].values
+    ends, slopes = local_slope(t, eps, decades=0.3)
+    middle.semilogx(ends, slopes, color="k", lw=1.5, label="over the last 0.3 decade")
+    for value, text, style in ((1 / 3, "1/3 (Andrade)", "--"), (2 / 5, "2/5", ":")):
+        middle.axhline(value, ls=style, color="0.4", lw=1, label=text)
+    middle.set_xlabel(label(run["time"]))
+    middle.set_ylabel("local slope d log ε / d log t [1]")
+    middle.set_title("local exponent against time")
+    middle.legend(fontsize="small")
+    middle.grid(alpha=0.3)
     ok = (t > 0) & (eps > 0)
     left.loglog(t[ok], eps[ok], "o", ms=3, color="0.6", label="run")
     laws = (("paper", "k·t^(1/3)", "--"), ("loglog", "k·t^m", "-"), ("free", "ε₀ + k·t^m", ":"))

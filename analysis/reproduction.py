@@ -357,12 +357,15 @@ def _series(ds: xr.Dataset, r: int, var: str) -> tuple[np.ndarray, np.ndarray]:
     return t[ok], y[ok]
 
 
-def _per_run(ds, var, f) -> np.ndarray:
+def _per_run(ds, var, f, many: bool = False) -> np.ndarray | list:
+    """``f(t, y)`` of every run with two records or more: an array of numbers (NaN for the
+    others), or with ``many`` the list of what ``f`` returned."""
     values = []
     for r in range(ds.sizes["run"]):
         t, y = _series(ds, r, var)
-        values.append(f(t, y) if len(y) > 1 else np.nan)
-    return np.array(values, float)
+        if len(y) > 1 or not many:
+            values.append(f(t, y) if len(y) > 1 else np.nan)
+    return values if many else np.array(values, float)
 
 
 def run_change(ds, c, claim, results) -> Found:
@@ -392,19 +395,25 @@ def creep(ds, c, claim, results) -> Found:
 
 def andrade(ds, c, claim, results) -> Found:
     """The local log–log slope of the strain over the last ``decades`` of time, per run (the
-    least-squares slope of log ε on log t there); not run when a run spans less."""
+    least-squares slope of log ε on log t there); not run when a run spans less. Over
+    several runs the interval is that of their mean; a single run's is its slope's HAC
+    interval (:func:`analysis.stats.slope_interval`: its residuals are serially correlated)."""
     ds = _select(ds, c.get("select"))
 
     def local(t, y):
         start = t[-1] / 10 ** c["decades"]
         positive = (t > 0) & (y > 0)
         if not positive.any() or t[positive][0] > start:  # the run spans less
-            return np.nan
+            return {"n": 0, "mean": np.nan, "low": np.nan, "high": np.nan}
         inside = positive & (t >= start)
-        return float(np.polyfit(np.log(t[inside]), np.log(y[inside]), 1)[0])
+        return stats.slope_interval(np.log(t[inside]), np.log(y[inside]))
 
-    row = stats.number(_per_run(ds, "vertical_strain", local), c["expect"], claim["margin"])
-    return [(f"last {c['decades']:g} decade of time", row, row["outcome"])]
+    fits = [f for f in _per_run(ds, "vertical_strain", local, many=True) if f["n"]]
+    slopes = np.array([f["mean"] for f in fits], float)
+    one = fits[0] | {"n": 1} if len(fits) == 1 else None
+    row = stats.number(slopes, c["expect"], claim["margin"], interval=one)
+    where = f"last {c['decades']:g} decade of time" + (", HAC interval" if one else "")
+    return [(where, row, row["outcome"])]
 
 
 def _mass(ds) -> np.ndarray:
@@ -1023,8 +1032,9 @@ PICTURES = {
     "andrade": "The first run of the campaign (1 run): vertical strain against time (log–log) "
     "with the three Andrade estimators of `analysis.andrade` (paper: m held at 1/3; loglog; "
     "free: ε₀ + k·t^m), each drawn over its own window with its values and 95 % interval in "
-    "the legend; right, the grain (Σ∫η), solute (∫c) and total quantities over the initial "
-    "total.",
+    "the legend; middle, the local log–log slope over the last 0.3 decade against time, "
+    "beside 1/3 and 2/5; right, the grain (Σ∫η), solute (∫c) and total quantities over the "
+    "initial total.",
 }
 
 

@@ -369,6 +369,35 @@ def mean_interval(values: np.ndarray, confidence: float = 0.95) -> dict:
     return {"n": n, "mean": mean, "low": mean - half, "high": mean + half}
 
 
+def slope_interval(x: np.ndarray, y: np.ndarray, confidence: float = 0.95) -> dict:
+    """n, the least-squares slope of ``y`` on ``x`` (1-D, same length) and its ``confidence``
+    interval from the Newey–West (HAC) standard error: Bartlett weights with Andrews' (1991)
+    AR(1) plug-in bandwidth 1.1447·(α·n)^(1/3), α = 4ρ²/((1 − ρ)²(1 + ρ)²), ρ the lag-one
+    correlation of the slope's scores (at most 0.97), Student t with n − 2 degrees of
+    freedom. The residuals of a creep curve about a straight line are serially correlated
+    (they drift together), and the plain standard error of the slope would then be far too
+    small. NaN bounds below four points."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    ok = np.isfinite(x) & np.isfinite(y)
+    x, y = x[ok], y[ok]
+    n = len(x)
+    if n < 2:
+        return {"n": n, "mean": np.nan, "low": np.nan, "high": np.nan}
+    dx = x - x.mean()
+    slope = float(dx @ (y - y.mean()) / (dx @ dx))
+    if n < 4:
+        return {"n": n, "mean": slope, "low": np.nan, "high": np.nan}
+    score = dx * (y - y.mean() - slope * dx)  # the slope's estimating equation, per point
+    rho = min(float(score[1:] @ score[:-1] / (score[:-1] @ score[:-1])), 0.97)
+    alpha = 4 * rho**2 / ((1 - rho) ** 2 * (1 + rho) ** 2)
+    lags = min(int(1.1447 * (alpha * n) ** (1 / 3)), n - 1)
+    long_run = score @ score
+    for lag in range(1, lags + 1):
+        long_run += 2 * (1 - lag / (lags + 1)) * (score[lag:] @ score[:-lag])
+    half = float(scipy_stats.t.ppf(0.5 + confidence / 2, n - 2) * np.sqrt(long_run) / (dx @ dx))
+    return {"n": n, "mean": slope, "low": slope - half, "high": slope + half}
+
+
 def difference_interval(a: np.ndarray, b: np.ndarray, confidence: float = 0.95) -> dict:
     """n of each, the difference of the means mean(b) − mean(a) of the finite values and its
     Welch ``confidence`` interval (unequal variances, Welch–Satterthwaite degrees of
@@ -503,11 +532,14 @@ def tost(a: np.ndarray, b: np.ndarray | None, margin: float, alpha: float = 0.05
     return out | {"outcome": INCONCLUSIVE}
 
 
-def number(values: np.ndarray, expect: float, margin: float) -> dict:
-    """The paper's number ``expect`` against ``values``: :func:`mean_interval` and the
-    outcome, reproduced when ``expect`` lies in the 95 % interval or within ``margin`` of
-    the mean, else differs."""
-    row = mean_interval(values) | {"expect": float(expect), "margin": float(margin)}
+def number(values: np.ndarray, expect: float, margin: float, interval: dict | None = None) -> dict:
+    """The paper's number ``expect`` against ``values``: :func:`mean_interval` (or the given
+    ``interval``, e.g. :func:`slope_interval` of a single run) and the outcome, reproduced
+    when ``expect`` lies in the 95 % interval or within ``margin`` of the mean, else differs."""
+    row = (interval if interval is not None else mean_interval(values)) | {
+        "expect": float(expect),
+        "margin": float(margin),
+    }
     if not row["n"]:
         return row | {"outcome": NOT_RUN}
     inside = bool(row["low"] <= expect <= row["high"])

@@ -70,6 +70,20 @@ def test_intervals_have_their_level(m_true):
     assert np.all((coverage >= 0.90) & (coverage <= 0.99))
 
 
+def test_the_local_slope_follows_a_drifting_exponent():
+    """ε = t^(1/3) gives 1/3 everywhere; ε = t^(1/3)·exp(−t^(−1/2)), whose exact slope
+    1/3 + ½·t^(−1/2) falls towards 1/3, gives a slope that falls with time to within the
+    exact one's value across the window."""
+    t = np.geomspace(1.0, 1e4, 400)
+    ends, slopes = andrade.local_slope(t, K_TRUE * t ** (1 / 3))
+    assert ends[0] >= 10**0.3 and ends[-1] == pytest.approx(1e4)
+    np.testing.assert_allclose(slopes, 1 / 3, rtol=1e-9)
+    ends, slopes = andrade.local_slope(t, K_TRUE * t ** (1 / 3) * np.exp(-(t**-0.5)))
+    assert np.all(np.diff(slopes) < 0)
+    exact = 1 / 3 + 0.5 * np.stack([ends, ends / 10**0.3]) ** -0.5  # at the window's ends
+    assert np.all((exact[0] <= slopes) & (slopes <= exact[1]))
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_free_recovers_an_offset_law(seed):
     """ε = ε₀ + k t^{1/3} with ε₀ = 1e-3 and additive noise of 0.2 % of the mean strain on
@@ -174,4 +188,4 @@ def test_cli_writes_the_three_fits_and_the_figure(tmp_path):
     assert fits["free"]["m"] == pytest.approx(2 / 5, abs=0.01)
     assert fits["free"]["t_start"] >= 10.0
     with Image.open(png) as image:  # the creep figure, 10 × 4 in at 120 dpi
-        assert image.format == "PNG" and image.size == (1200, 480)
+        assert image.format == "PNG" and image.size == (1800, 480)

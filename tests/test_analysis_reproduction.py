@@ -169,6 +169,20 @@ def test_the_exponent_row_moves_with_the_exponent():
     assert _verdicts("psm.andrade", pressure_solution_multigrain=faster) == [stats.DIFFERS]
 
 
+def test_one_run_s_exponent_has_its_hac_interval():
+    """With one run, the exponent's interval is its slope's HAC interval: it holds 1/3 for a
+    noisy t^(1/3) and not 2/5, and an exact t^(2/5) differs."""
+    one = _multigrain(runs=1)
+    noise = np.random.default_rng(3).normal(0.0, 0.01, one.sizes["iteration"])
+    one["vertical_strain"] = one["vertical_strain"] * np.exp(noise)
+    (row,) = _rows("psm.andrade", pressure_solution_multigrain=one)
+    assert row.verdict == stats.REPRODUCED and row.n == "1" and "HAC" in row.at
+    low, high = (float(v) for v in row.value.split("[")[1].rstrip("]").split(", "))
+    assert low < 1 / 3 < high < 2 / 5
+    one["vertical_strain"] = one["vertical_strain"] ** (6 / 5)
+    assert _verdicts("psm.andrade", pressure_solution_multigrain=one) == [stats.DIFFERS]
+
+
 def test_set_up_and_parameter_checks_follow_the_runs():
     assert set(_verdicts("acid.dissolvable_counts", acid=_acid())) == {stats.AGREES}
     more = _acid()

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import stats as scipy_stats
 
 from analysis import stats, summary
 
@@ -337,3 +338,25 @@ def test_ordering_number_and_parameter_rules():
     assert parameter([1.0, 2.0], [1.0, 2.0 + 1e-12], 1e-9) == "agrees"
     assert parameter(0.5, 0.4, 0.0) == "departs" and parameter(None, 1, 0) == "not recorded"
     assert parameter("fixed", "levels", 0) == "departs"
+
+
+def test_the_hac_slope_interval_keeps_its_level_under_correlated_residuals():
+    """Residuals that drift together (AR(1), φ = 0.8): the plain least-squares interval of
+    a slope covers the true slope far less often than 95 %, the HAC interval close to it."""
+    rng = np.random.default_rng(11)
+    x = np.linspace(0.0, 1.0, 200)
+    covered = {"hac": 0, "plain": 0}
+    trials = 400
+    for _ in range(trials):
+        shock = rng.normal(0.0, 1.0, x.size)
+        noise = np.empty_like(x)
+        noise[0] = shock[0]
+        for k in range(1, x.size):
+            noise[k] = 0.8 * noise[k - 1] + shock[k]
+        y = 0.5 * x + 0.05 * noise
+        hac = stats.slope_interval(x, y)
+        covered["hac"] += hac["low"] <= 0.5 <= hac["high"]
+        fit = scipy_stats.linregress(x, y)
+        half = scipy_stats.t.ppf(0.975, x.size - 2) * fit.stderr
+        covered["plain"] += fit.slope - half <= 0.5 <= fit.slope + half
+    assert covered["plain"] / trials < 0.75 and covered["hac"] / trials > 0.8, covered
