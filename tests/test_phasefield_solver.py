@@ -221,14 +221,21 @@ def test_acid_mode_leaves_the_solute_untouched():
     assert diag.eta_integral[0] < fields.eta[0] @ ctx.mass
 
 
-def test_unstable_step_and_bad_input_raise_clear_errors():
-    """A step beyond the reaction stability limit stops naming the step; non-finite or
-    misshaped input and a mode/source mismatch are refused before any step."""
+def test_a_step_beyond_the_stability_limit_is_taken_at_it_and_bad_input_is_refused():
+    """A given dt beyond the reaction half-steps' limit 5/r is capped at it: the same fields
+    bit for bit as that dt given, and still a front. Non-finite or misshaped input and a
+    mode/source mismatch are refused before any step."""
     ctx = _strip(8, UNIT, length=10.0)
     fields = _one(pf.profile(ctx.x[:, 0] - 5 * W, 1e-12, 1.0), ctx)
     too_big = dataclasses.replace(UNIT, dt=1.0)
-    with pytest.raises(pf.PhaseFieldError, match=r"step 1: dt = 1 s exceeds the stability"):
-        pf.advance(fields, pf.Sources(tilt=0.0), ctx, too_big, n_steps=3)
+    capped, diag = pf.advance(fields, pf.Sources(tilt=0.0), ctx, too_big, n_steps=3)
+    limit = 5.0 / (UNIT.mobility * 32.0 * UNIT.barrier_height)  # r of one η, no tilt, no c
+    np.testing.assert_array_equal(diag.dt, [limit] * 3)
+    given, _ = pf.advance(
+        fields, pf.Sources(tilt=0.0), ctx, dataclasses.replace(UNIT, dt=limit), n_steps=3
+    )
+    np.testing.assert_array_equal(capped.eta, given.eta)
+    assert capped.eta.min() < 0.01 and capped.eta.max() > 0.99
     bad = dataclasses.replace(fields, eta=np.where(ctx.x[:, 0] > 5 * W, np.nan, 1.0)[None])
     with pytest.raises(pf.PhaseFieldError, match="fields.eta contains non-finite"):
         pf.advance(bad, pf.Sources(tilt=0.0), ctx, UNIT, n_steps=1)

@@ -20,10 +20,11 @@ by exactly −Σ of its Δη at each node, η diffusion keeps Σ M_L η and the 
 Σ M_L c, so Σ∫η_j + ∫c is conserved to round-off by the step.
 
 Default step τ = dt_factor / r with r = L(32h + 6(max|e_j| + χ·max|c|) + 1.5·P·χ) a bound
-on the fastest local rate; a step with τ·r > 5
-is refused (RK4 limit of the half-step). Controls: "fixed"; "levels" (paper §4: dt₀, dt₀/2,
-/4, /8 as the mean |E_d| on contact nodes crosses the three thresholds); "change" (step
-rejected and shrunk when max|Δη| exceeds ``max_change``, grown back towards dt₀ otherwise).
+on the fastest local rate; a step with τ·r > 5 (the RK4 limit of the half-step) is taken
+at τ = 5/r, so a given dt is capped once the solute makes r grow. Controls: "fixed";
+"levels" (paper §4: dt₀, dt₀/2, /4, /8 as the mean |E_d| on contact nodes crosses the three
+thresholds); "change" (step rejected and shrunk when max|Δη| exceeds ``max_change``, grown
+back towards dt₀ otherwise).
 
 =======  ======================================================
 symbol   meaning
@@ -220,8 +221,9 @@ def advance(
     sources : tilt map and (pressure solution) solute operator, fixed over the interval.
 
     Returns the new :class:`Fields` (owner carried over) and the :class:`Diagnostics`.
-    Raises :class:`PhaseFieldError` naming the step when a step is unstable (τ·r > 5), a
-    result is not finite, or the "change" control cannot find an acceptable step.
+    A step longer than the reaction half-steps' stability limit 5/r is taken at that limit.
+    Raises :class:`PhaseFieldError` naming the step when a result is not finite or the
+    "change" control cannot find an acceptable step.
     """
     if (duration is None) == (n_steps is None):
         raise PhaseFieldError("give exactly one of duration (s) and n_steps")
@@ -267,12 +269,10 @@ def _advance(fields, sources, ctx, params, duration, n_steps):
             dt = min(dt, duration - t)
         for _ in range(MAX_REJECTIONS + 1):
             rate = _rate(params, n_var, tilt_max, float(np.abs(c).max()) if solute else 0.0)
-            if dt * rate > STABLE_RATE_STEP:
-                raise PhaseFieldError(
-                    f"step {step}: dt = {dt:.4g} s exceeds the stability limit "
-                    f"{STABLE_RATE_STEP / rate:.4g} s of the reaction half-steps "
-                    f"(rate bound {rate:.4g} 1/s); use a smaller phasefield.dt or dt: null"
-                )
+            # the bound follows the fields (it grows with the solute): a step beyond it is
+            # taken at it, so a run outlives the moment its fixed dt stops being stable; the
+            # steps before are the same bit for bit, and the records' dt show the ones capped
+            dt = min(dt, STABLE_RATE_STEP / rate)
             if dt not in cached:
                 cached.clear()
                 cached[dt] = diffusion_factor(ctx.eigenvalues, lk, dt)
