@@ -316,7 +316,8 @@ class PhaseFieldParams:
     dt: float | None = param(
         None,
         "s",
-        "phase-field time step (levels: the level-0 step); null: the automatic accurate step",
+        "phase-field time step (levels: the level-0 step), capped at the reaction stability "
+        "limit 5/r; null: the automatic accurate step",
         gt=0.0,
     )
     dt_factor: float = param(
