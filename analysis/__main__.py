@@ -165,18 +165,10 @@ def cmd_andrade(args) -> int:
 def _about(results: Path, profile: str | None) -> dict:
     """The commit, profile and date the document names."""
     import datetime as dt
-    import subprocess
 
-    repo = Path(__file__).resolve().parents[1]
-    try:
-        commit = subprocess.run(
-            ["git", "-C", str(repo), "describe", "--always", "--dirty"],
-            capture_output=True,
-            text=True,
-            check=True,
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+    from pfdem.version import source_commit
+
+    commit = source_commit()
     if profile is None:
         sheets = [pd.read_csv(p, sep="\t") for p in sorted(results.glob("*/runs.tsv"))]
         found = {v for s in sheets if "profile" in s for v in s["profile"].unique()}

@@ -21,7 +21,7 @@ def provenance() -> dict[str, str]:
     order of the compiled reductions), and the releases of the numerical libraries. Two runs
     of one config agree bit for bit where these agree (docs/campaigns.md, "Reproducibility")."""
     return {
-        "source_commit": _commit(),
+        "source_commit": source_commit(),
         "platform": f"{platform.platform()}, Python {platform.python_version()}",
         "cpu": _cpu_model(),
         "compiled_for": _compiled_for(),
@@ -29,7 +29,8 @@ def provenance() -> dict[str, str]:
     }
 
 
-def _commit() -> str:
+def source_commit() -> str:
+    """``git describe --always --dirty`` of pfdem's sources, "unknown" outside a checkout."""
     sources = Path(__file__).resolve().parents[1]
     if not (sources / ".git").exists():
         return "unknown"
