@@ -739,6 +739,7 @@ def creep(run: xr.Dataset, fits: dict, out: str | Path) -> Path:
     middle.semilogx(ends, slopes, color="k", lw=1.5, label="over the last 0.3 decade")
     for value, text, style in ((1 / 3, "1/3 (Andrade)", "--"), (2 / 5, "2/5", ":")):
         middle.axhline(value, ls=style, color="0.4", lw=1, label=text)
+    middle.xaxis.set_minor_formatter(NullFormatter())  # decade labels only, as on the left
     middle.set_xlabel(label(run["time"]))
     middle.set_ylabel("local slope d log ε / d log t [1]")
     middle.set_title("local exponent against time")
