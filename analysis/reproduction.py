@@ -19,7 +19,7 @@ import xarray as xr
 import yaml
 
 from analysis import stats
-from analysis.gather import groups, on_axis
+from analysis.gather import group_label, groups, on_axis
 from analysis.stats import difference_interval, mean_interval, same
 
 AXIS = "dissolved_fraction"
@@ -931,36 +931,46 @@ def _first(rows: list[Row], claim: str, verdict: str, sign: float = 0.0) -> list
     return judged if judged and holds else []
 
 
-def _rev_slope(results: Results) -> dict | None:
-    """The least-squares slope of log spread(k0) on log N over the REV runs, with its 95 %
-    Student-t interval (−1/2: the spread of an average over independent grains, no knee),
-    and the N at which the fit reaches the tolerance 0.02."""
+def _rev_slopes(results: Results) -> list[dict]:
+    """Per group of the REV summary's ``by`` (the rotation, as the REV claims): the
+    least-squares slope of log spread(k0) on log N, with its 95 % Student-t interval (−1/2:
+    the spread of an average over independent grains, no knee), and the N at which the fit
+    reaches the tolerance 0.02. One spread over both rotations would measure the gap between
+    their mean k0 (0.17 on the paper profile), which does not fall with N."""
     from scipy import stats as scipy_stats
 
     ds = results.gathered("rev")
     if ds is None:
-        return None
-    n, width = [], []
-    for (value,), members in groups(ds, ["grains"]):
-        grid = _grid(ds.isel(run=members), "k0")
-        grid = grid[:, np.isfinite(grid).all(0)]
-        if len(grid) > 1 and grid.shape[1]:
-            q1, q3 = np.quantile(grid, [0.25, 0.75], axis=0)
-            n.append(float(value))
-            width.append(float((q3 - q1).mean()))
-    if len(n) < 3:
-        return None
-    fit = scipy_stats.linregress(np.log(n), np.log(width))
-    half = scipy_stats.t.ppf(0.975, len(n) - 2) * fit.stderr
-    tolerance = 0.02  # the k0 effects §3 rests on (the claims file's REV tolerance)
-    return {
-        "slope": fit.slope,
-        "low": fit.slope - half,
-        "high": fit.slope + half,
-        "values": n,
-        "tolerance": tolerance,
-        "needed": float(np.exp((np.log(tolerance) - fit.intercept) / fit.slope)),
-    }
+        return []
+    by = [b for b in _campaign_spec("rev").get("summary", {}).get("by", []) if b in ds.coords]
+    out = []
+    for key, part in groups(ds, by):
+        sample = ds.isel(run=part)
+        n, width = [], []
+        for (value,), members in groups(sample, ["grains"]):
+            grid = _grid(sample.isel(run=members), "k0")
+            grid = grid[:, np.isfinite(grid).all(0)]
+            if len(grid) > 1 and grid.shape[1]:
+                q1, q3 = np.quantile(grid, [0.25, 0.75], axis=0)
+                n.append(float(value))
+                width.append(float((q3 - q1).mean()))
+        if len(n) < 3:
+            continue
+        fit = scipy_stats.linregress(np.log(n), np.log(width))
+        half = scipy_stats.t.ppf(0.975, len(n) - 2) * fit.stderr
+        tolerance = 0.02  # the k0 effects §3 rests on (the claims file's REV tolerance)
+        out.append(
+            {
+                "group": group_label(by, key),
+                "slope": fit.slope,
+                "low": fit.slope - half,
+                "high": fit.slope + half,
+                "values": n,
+                "tolerance": tolerance,
+                "needed": float(np.exp((np.log(tolerance) - fit.intercept) / fit.slope)),
+            }
+        )
+    return out
 
 
 def _evidence(rows: list[Row], what: str) -> str:
@@ -998,16 +1008,21 @@ def findings(rows: list[Row], results: Results) -> list[str]:
     ]
     if kept:
         out.append("**Mass is conserved**: " + _evidence(kept, "|M/M₀ − 1|"))
-    slope = _rev_slope(results)
-    if slope and slope["low"] <= -0.5 <= slope["high"] and -1 < slope["low"] and slope["high"] < 0:
-        # 1/√N inside the interval, which keeps out both no fall (0) and 1/N (−1)
+    slopes = _rev_slopes(results)
+    if slopes and all(
+        s["low"] <= -0.5 <= s["high"] and -1 < s["low"] and s["high"] < 0 for s in slopes
+    ):  # 1/√N inside every interval, which keeps out both no fall (0) and 1/N (−1)
+        each = "; ".join(
+            f"N^{s['slope']:.2f} [{s['low']:.2f}, {s['high']:.2f}] ({s['group']})" for s in slopes
+        )
+        needed = ", ".join(
+            f"{float(format(s['needed'], '.2g')):.0f} grains ({s['group']})" for s in slopes
+        )
         out.append(
-            f"**The REV has no knee**: the spread of k0 over samples falls as "
-            f"N^{slope['slope']:.2f} [{slope['low']:.2f}, {slope['high']:.2f}] from "
-            f"N = {slope['values'][0]:g} to {slope['values'][-1]:g}, the 1/√N of an "
-            f"average over independent grains; the tolerance, not the material, "
-            f"chooses the size: a spread of {slope['tolerance']:g} needs about "
-            f"{slope['needed']:.2g} grains on this fit."
+            f"**The REV has no knee**: the spread of k0 over samples falls as {each}, from "
+            f"N = {slopes[0]['values'][0]:g} to {slopes[0]['values'][-1]:g}, the 1/√N of an "
+            f"average over independent grains; the tolerance, not the material, chooses the "
+            f"size: a spread of {slopes[0]['tolerance']:g} needs about {needed} on these fits."
         )
     return out
 

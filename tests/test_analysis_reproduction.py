@@ -7,6 +7,7 @@ import ast
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from analysis import reproduction, stats
@@ -271,34 +272,50 @@ def test_a_cause_turns_when_its_control_does_what_the_runs_do():
 
 
 def _rev(power: float) -> xr.Dataset:
-    """10 samples per N of 50–700 grains whose k0 spreads as N^power around 0.9, the spread
-    of every other N 10 % above or below the law."""
+    """10 samples per N of 50–700 grains and per rotation, whose k0 spreads as N^power around
+    0.55 (rotation blocked) and 0.72 (free), the spread of every other N 10 % above or below
+    the law (the REV campaign's means on the paper profile)."""
     z = np.linspace(-1.0, 1.0, 10)
     values = [
-        (k, n, s) for k, n in enumerate((50, 100, 200, 300, 400, 500, 700)) for s in range(10)
+        (k, n, s, rotation)
+        for rotation in ("blocked", "free")
+        for k, n in enumerate((50, 100, 200, 300, 400, 500, 700))
+        for s in range(10)
     ]
-    k0 = np.array([0.9 + z[s] * n**power * (1.1 if k % 2 else 0.9) + 0 * F for k, n, s in values])
+    centre = {"blocked": 0.55, "free": 0.72}
+    k0 = np.array(
+        [centre[r] + z[s] * n**power * (1.1 if k % 2 else 0.9) + 0 * F for k, n, s, r in values]
+    )
     return xr.Dataset(
         {
             "k0": (("run", "iteration"), k0),
             "dissolved_fraction": (("run", "iteration"), np.tile(F, (len(values), 1))),
         },
         coords={
-            "grains": ("run", [n for _, n, _ in values]),
-            "seed": ("run", [s for _, _, s in values]),
+            "grains": ("run", [n for _, n, _, _ in values]),
+            "seed": ("run", [s for _, _, s, _ in values]),
+            "rotation": ("run", [r for *_, r in values]),
         },
     )
 
 
-def test_the_rev_finding_needs_a_spread_falling_as_one_over_root_n():
-    """Spread ∝ N^−1/2 (±10 %): no knee, with the N that reaches 0.02 on the fit; a spread
-    that does not fall shows no such finding."""
-    slope = reproduction._rev_slope(reproduction.Results(data={"rev": _rev(-0.5)}))
-    assert slope["low"] < -0.5 < slope["high"] and -1 < slope["low"] and slope["high"] < 0
+def test_the_rev_finding_needs_a_spread_falling_as_one_over_root_n_in_each_rotation():
+    """Spread ∝ N^−1/2 (±10 %) in each rotation: no knee, with the N that reaches 0.02 on
+    each fit; a spread that does not fall shows no such finding. The two rotations' means
+    0.17 apart do not enter: one spread over both would barely fall with N."""
     falling = reproduction.Results(data={"rev": _rev(-0.5)})
+    slopes = reproduction._rev_slopes(falling)
+    assert [s["group"] for s in slopes] == ["rotation=blocked", "rotation=free"]
+    for slope in slopes:
+        assert slope["low"] < -0.5 < slope["high"] and -1 < slope["low"] and slope["high"] < 0
+        # the quartiles of the 10 z values are ∓1/2: spread N^−1/2, 0.02 at N = 2500
+        assert slope["needed"] == pytest.approx(0.02**-2, rel=0.1)
     text = " ".join(reproduction.findings([], falling))
-    assert "The REV has no knee" in text and f"{slope['needed']:.2g} grains" in text
+    assert "The REV has no knee" in text and "(rotation=free)" in text
     assert not reproduction.findings([], reproduction.Results(data={"rev": _rev(0.0)}))
+    pooled = _rev(-0.5).drop_vars("rotation")
+    (one,) = reproduction._rev_slopes(reproduction.Results(data={"rev": pooled}))
+    assert one["low"] > -0.1, one  # pooled, the 0.17 gap dominates every N's spread
 
 
 def test_the_exponent_needs_a_run_spanning_the_decade():
