@@ -7,6 +7,7 @@ built with the object API (no pyplot state, no display needed).
 
 from __future__ import annotations
 
+import json
 import shutil
 import textwrap
 from collections.abc import Sequence
@@ -713,12 +714,42 @@ def movie(run: xr.Dataset, out: str | Path, fps: int = 8) -> Path:
     return out
 
 
+def _drawn(fig) -> str:
+    """What ``fig`` shows, as JSON for the PNG's Description: per visible panel its title and
+    the label of each line that has a finite point ('' unlabelled, marker-only lines such as
+    the not-converged crosses and error-bar caps left out), and the figure legend's labels;
+    a reader (or a test) can check a figure's content without looking at its pixels."""
+
+    def named(ax, line) -> str:
+        for bars in ax.containers:  # an error bar's line: its container has the label
+            if line in getattr(bars, "lines", ())[:1]:
+                line = bars
+        return "" if line.get_label().startswith("_") else line.get_label()
+
+    panels = [
+        {
+            "title": ax.get_title(),
+            "lines": [
+                named(ax, line)
+                for line in ax.get_lines()
+                if line.get_linestyle() not in ("None", "")
+                and np.isfinite(np.asarray(line.get_ydata(), float)).any()
+            ],
+        }
+        for ax in fig.axes
+        if ax.get_visible()
+    ]
+    legend = [t.get_text() for lg in fig.legends for t in lg.get_texts()]
+    return json.dumps({"panels": panels, "legend": legend})
+
+
 def _save(fig, out: str | Path, rect=(0, 0, 1, 1)) -> Path:
-    """Write ``fig`` to ``out`` (PNG), its panels laid out inside ``rect`` (figure fraction)."""
+    """Write ``fig`` to ``out`` (PNG), its panels laid out inside ``rect`` (figure fraction);
+    the PNG's Description says what it draws (:func:`_drawn`)."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout(rect=rect)
-    fig.savefig(out, dpi=120)
+    fig.savefig(out, dpi=120, metadata={"Description": _drawn(fig)})
     return out
 
 

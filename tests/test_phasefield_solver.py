@@ -185,7 +185,13 @@ def test_paper_levels_halve_the_step_with_the_contact_energy():
     ctx, fields, sources, _ = _two_grains(61, base, tilt_scale=0.0)
     unit_energy = pf.contact_energy(fields, dataclasses.replace(sources, tilt=1.0), base)
     twice = pf.contact_energy(fields, dataclasses.replace(sources, tilt=2.0), base)
-    assert unit_energy > 0.0 and twice == pytest.approx(2 * unit_energy, rel=1e-12)
+    eta = fields.eta
+    contact = np.count_nonzero(eta > 0.5, axis=0) >= 2  # both grains' η above ½
+    assert contact.sum() > 0
+    # E_d = Σ_j tilt·η_j²(3 − 2η_j) with c = 0 (paper §4), averaged over the contact nodes
+    expected = np.mean(np.sum(eta**2 * (3 - 2 * eta), axis=0)[contact])
+    assert unit_energy == pytest.approx(expected, rel=1e-12)
+    assert twice == pytest.approx(2 * unit_energy, rel=1e-12)
     dt0 = 1e-3
     params = dataclasses.replace(
         base,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 import random
@@ -13,6 +14,7 @@ import sys
 import time
 from pathlib import Path
 
+import PIL.Image
 import pytest
 import xarray as xr
 import yaml
@@ -104,14 +106,64 @@ def test_smoke_campaign_runs_every_rule(tmp_path):
         spec = yaml.safe_load((ROOT / "campaigns" / name / "campaign.yaml").read_text())
         drawn = sorted(p.name for p in (work / "elsewhere" / name / "figures").glob("*.png"))
         assert drawn == sorted(f"{f['name']}.png" for f in spec["figures"]), name
-        assert all(
-            (work / "elsewhere" / name / "figures" / f).stat().st_size > 10_000 for f in drawn
-        )
+    for (name, figure), expected in _smoke_drawings(gathered).items():
+        assert _drawn(work / "elsewhere" / name / "figures" / f"{figure}.png") == expected, figure
     assert (results / "pictures/configuration.png").exists()
     summary = json.loads((results / "summary.json").read_text())
     assert summary["values"] == [12, 16] and summary["conclusion"]
     assert summary["conclusion"] in (results / "summary.html").read_text()
-    assert (work / "report.html").stat().st_size > 100_000
+    report = (work / "report.html").read_text()
+    missing = [
+        png.relative_to(work).as_posix()
+        for png in sorted((work / "elsewhere").glob("*/*/*.png"))
+        if base64.b64encode(png.read_bytes()).decode() not in report
+    ]
+    assert not missing, f"not in report.html: {missing}"
+
+
+def _drawn(png: Path) -> dict:
+    """What a figure draws, as its PNG's Description says: per panel the title and the labels
+    of its labelled lines (unlabelled ones, such as a line per run, counted), the legend."""
+    shown = json.loads(PIL.Image.open(png).text["Description"])
+    return {
+        "panels": [
+            (p["title"], [line for line in p["lines"] if line], p["lines"].count(""))
+            for p in shown["panels"]
+        ],
+        "legend": shown["legend"],
+    }
+
+
+def _smoke_drawings(smoke: xr.Dataset) -> dict:
+    """The figures the smoke profile must draw, read from the campaigns' specs and sheets:
+    the smoke campaign's 2 seeds of 12 and of 16 grains, the preparation campaign's 4 runs
+    of one seed (square grains at 15 %, frictionless and frictional builds, each with its
+    control). Curves reach the last record in every run, so no mean line is cut short."""
+    groups = ["grains=12 (2 runs)", "grains=16 (2 runs)"]
+    contacts = [smoke[f"contacts_{k}"].attrs["long_name"] for k in ("uu", "ud", "dd", "gw")]
+    builds = [
+        f"preparation={p}{c}" for p in ("frictional", "frictionless") for c in ("", ", control")
+    ]
+    return {
+        ("smoke", "k0"): {"panels": [("", groups, 0)] * 3, "legend": groups},
+        ("smoke", "k0_runs"): {"panels": [(g, [], 2) for g in groups], "legend": []},
+        ("smoke", "contacts"): {"panels": [(g, contacts, 0) for g in groups], "legend": []},
+        ("smoke", "k0_spread"): {
+            "panels": [
+                (
+                    "spread of k0, mean over dissolved_fraction ≥ 0",
+                    ["Q3 − Q1 over runs, n = 2 each", "tolerance 0.05"],
+                    0,
+                )
+            ],
+            "legend": [],
+        },
+        ("preparation", "k0"): {
+            "panels": [("shape=square, fraction=0.15\n(1 run each)", builds, 0)]
+            + [("", builds, 0)] * 3,
+            "legend": builds,
+        },
+    }
 
 
 def _small_campaign(tmp_path, rows=None, profile=None, **sets) -> Path:
