@@ -28,11 +28,8 @@ friction angle of ~5°) that the first rearrangements with friction relax; ``pre
 frictional`` loads with the run's friction instead, for a sample that starts near the at-rest
 state of a frictional packing.
 
-The top wall moves at most ``dem.loading_servo_step``·R̄ per step while loading. That limit
-binds only while the wall pushes through the loose packing (80 % of the steps of a 300-disk
-build at 1e-4), so it sets the cost of a build, which grows with the box height, but not the
-packing: four seeds of 300 disks at 1e-4 and at 1e-3 gave k0 0.88 ± 0.08 and 0.92 ± 0.08,
-compacity 0.854 and 0.856, coordination 4.15 and 4.17, in 233 000 and 27 000 steps.
+The top wall moves at most ``dem.loading_servo_step``·R̄ per step while loading: that sets
+the cost of a build, not its packing (docs/measurements.md, *Sample build*).
 """
 
 from __future__ import annotations

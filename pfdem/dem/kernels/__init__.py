@@ -23,22 +23,8 @@ c          damping coefficient, F_d = −c·√(m*·S) ·v (calibrated to the re
 μ          Coulomb friction coefficient
 =========  ==================================================================
 
-One module per role; the names the rest of pfdem uses are re-exported here (``kernels.X``):
-
-=================  ===========================================================================
-module             what
-=================  ===========================================================================
-``jit``            numba's options of every kernel, the cache stamp across the modules
-``records``        the named tuples of arrays and the status codes
-``algebra``        the inlined heights and rotations written out everywhere else
-``law``            the contact law: Hertz, damping, Mindlin, Coulomb (``contact_law``)
-``polygons``       polygon–polygon contacts: supports, crests, common plane (``polygon_pair``)
-``disks``          disk–polygon contacts: the nearest feature (``disk_polygon``)
-``walls``          grain–wall contacts and the servo
-``neighbours``     the Verlet list (``build_pairs``)
-``step``           the pair dispatch (disk–disk in it), the parallel stages, ``advance``,
-                   ``overlaps``
-=================  ===========================================================================
+One module per role (listed in docs/architecture.md, *Rules of the compiled kernels*); the
+names the rest of pfdem uses are re-exported here (``kernels.X``).
 """
 
 from pathlib import Path
