@@ -118,7 +118,7 @@ def mesh(state: State, config: Config) -> ps.Mesh:
 
 
 def _mean_radius(p: Params) -> float:
-    return float(np.dot(p.sample.radii, p.sample.fractions))
+    return float(np.sum(np.multiply(p.sample.radii, p.sample.fractions)))
 
 
 def _check(config: Config) -> None:

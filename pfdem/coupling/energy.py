@@ -57,7 +57,7 @@ def mechanical_source(
     (N,) float — α·min(η_i, η_j)·U / ∫ min(η_i, η_j) dA (0 when the zone is empty).
     """
     zone = zone_weight(eta_i, eta_j)
-    measure = float(zone @ weights)
+    measure = float((zone * weights).sum())
     if measure <= 0.0:
         return np.zeros_like(zone)
     return alpha * zone * (energy / measure)
@@ -73,7 +73,7 @@ def calibrate(
     """α such that the reference contact (fields ``eta_i``, ``eta_j``, elastic energy
     ``energy`` J) has a peak source E_mec = ``level``."""
     zone = zone_weight(eta_i, eta_j)
-    measure = float(zone @ weights)
+    measure = float((zone * weights).sum())
     if measure <= 0.0 or energy <= 0.0 or zone.max() <= 0.0:
         raise ValueError("the calibration contact has no overlap zone: the grains do not touch")
     return level * measure / (zone.max() * energy)

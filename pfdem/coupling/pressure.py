@@ -76,7 +76,7 @@ def move_solute(
     the amount moved (m²); ``weights`` (ny, nx) m² are the nodal areas as an image."""
     host = pf.to_image(ctx, kappa > 0.0)
     image = pf.to_image(ctx, c)
-    moved = float(weights[~host] @ image[~host])
+    moved = float((weights[~host] * image[~host]).sum())
     return np.ascontiguousarray(pf.to_nodal(ctx, solute.move_out(image, host, weights))), moved
 
 

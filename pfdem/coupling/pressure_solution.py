@@ -139,8 +139,8 @@ def balance(m: Mesh, sources: Sources, it: Iteration | None = None) -> Balance:
     """The :class:`Balance` of ``sources`` after iteration ``it`` (None: the built state)."""
     ctx, fields = m.ctx, sources.fields
     return Balance(
-        eta_integral=float((fields.eta @ ctx.mass).sum()),
-        solute_integral=float(ctx.mass @ fields.c),
+        eta_integral=float((fields.eta * ctx.mass).sum(axis=1).sum()),
+        solute_integral=float((ctx.mass * fields.c).sum()),
         dt_pf=it.mean_step if it else 0.0,
         interpolation_change=it.interpolation_change if it else 0.0,
         solute_moved=sources.solute_moved,
@@ -386,7 +386,8 @@ def centre_line_overlap(outlines: np.ndarray) -> tuple[float, np.ndarray]:
     """
     c0, c1 = polygon.centroid(outlines)
     u = (c1 - c0) / np.hypot(*(c1 - c0))
-    return float(np.max(outlines[0] @ u) - np.min(outlines[1] @ u)), u
+    along = outlines[..., 0] * u[0] + outlines[..., 1] * u[1]  # (2, V) m
+    return float(np.max(along[0]) - np.min(along[1])), u
 
 
 def held_contact(overlap: float, elastic_energy: float, separation: bool) -> Mechanics:

@@ -278,7 +278,7 @@ def redistribute(vertices: np.ndarray, corner_turn: float, straighten: float = 0
             a, chord = v[c], v[d] - v[c]
             between = v[(c + 1 + np.arange((d - c - 1) % n)) % n]
             off = np.abs(chord[0] * (between[:, 1] - a[1]) - chord[1] * (between[:, 0] - a[0]))
-            if np.all(off <= straighten * np.linalg.norm(chord)):
+            if np.all(off <= straighten * np.hypot(chord[0], chord[1])):
                 out[first + 1 : first + k + 1] = a + np.arange(1, k + 1)[:, None] / (k + 1) * chord
             first += k + 1
     return out

@@ -235,7 +235,7 @@ def assemble_diffusion(ctx: Context, kappa_c: np.ndarray) -> Diffusion:
     """
     k = np.asarray(kappa_c, dtype=float)
     if k.shape == (ctx.n_nodes,):
-        kq = k[ctx.cells] @ ctx.cell_shape  # (E, nq)
+        kq = sum(k[ctx.cells[:, a], None] * ctx.cell_shape[a] for a in range(4))  # (E, nq)
     elif k.shape == (ctx.n_cells,):
         kq = np.repeat(k[:, None], ctx.cell_shape.shape[1], axis=1)
     else:
@@ -246,7 +246,8 @@ def assemble_diffusion(ctx: Context, kappa_c: np.ndarray) -> Diffusion:
     if not np.all(np.isfinite(k)) or np.any(k < 0.0):
         raise ValueError("kappa_c must be finite and non-negative everywhere")
     indptr, indices, where = ctx.scatter
-    data = np.bincount(where, weights=(kq @ ctx.cell_stiffness).ravel(), minlength=indices.size)
+    local = sum(kq[:, q, None] * ctx.cell_stiffness[q] for q in range(kq.shape[1]))  # (E, 16)
+    data = np.bincount(where, weights=local.ravel(), minlength=indices.size)
     full = sp.csr_matrix((data, indices, indptr), shape=(ctx.n_nodes, ctx.n_nodes))
     active = np.flatnonzero(full.diagonal() > 0.0)
     matrix = full[active][:, active].tocsr()

@@ -200,7 +200,8 @@ def _check_inputs(fields: Fields, sources: Sources, ctx: Context, params: PhaseF
 
 
 def _total(ctx: Context, eta: np.ndarray, c: np.ndarray, solute: bool) -> float:
-    return float(ctx.mass @ (eta.sum(axis=0) + c)) if solute else float(ctx.mass @ eta.sum(0))
+    nodal = eta.sum(axis=0) + c if solute else eta.sum(axis=0)
+    return float((ctx.mass * nodal).sum())
 
 
 def advance(
@@ -330,8 +331,8 @@ def _step(eta, c, tilt, ctx, params, op, dt, factor, solute):
 def _diagnostics(fields, sources, ctx, params, record, rejected, total0) -> Diagnostics:
     solute = params.mode == "pressure_solution"
     eta, c = fields.eta, fields.c
-    eta_int = eta @ ctx.mass
-    c_int = float(ctx.mass @ c) if solute else 0.0
+    eta_int = (eta * ctx.mass).sum(axis=1)
+    c_int = float((ctx.mass * c).sum()) if solute else 0.0
     total = float(eta_int.sum() + c_int)
     e_d, mech, chem = energies(fields, sources, params)
     return Diagnostics(

@@ -101,7 +101,9 @@ class State:
 
 
 def _radius(p: Params) -> float:
-    return float(np.dot(p.sample.radii, p.sample.fractions) / np.sum(p.sample.fractions))
+    return float(
+        np.sum(np.multiply(p.sample.radii, p.sample.fractions)) / np.sum(p.sample.fractions)
+    )
 
 
 def _check(p: Params) -> None:
