@@ -73,7 +73,10 @@ def damping_coefficient(restitution: float) -> float:
     if restitution == 1.0:
         return 0.0
     gamma = brentq(lambda g: _restitution(g) - restitution, 0.0, 1e3, xtol=1e-12)
-    return gamma / math.sqrt(1.5)
+    # to the solution's accuracy (rtol 1e-10): scipy's solver takes its last bits from the
+    # machine's BLAS kernels, which differ by CPU type and thread count, and a last bit of c
+    # is enough to change every relaxation after it
+    return float(f"{gamma / math.sqrt(1.5):.10g}")
 
 
 def smallest_length(grains: Grains) -> float:
