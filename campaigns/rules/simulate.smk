@@ -1,7 +1,7 @@
 # One run, one job: resolve its config from the case defaults, the campaign profile and its
-# sheet row (config.yaml, kept beside the run), then start or resume it. The sheet and the
-# definition are inputs shared by every run of the campaign and ancient: only the values of a
-# run's own row, passed as params, re-trigger that run when edited.
+# sheet row (config.yaml, kept beside the run), then start or resume it. A run has no input
+# files: the values of its own row and profile, passed as params, re-trigger it when edited,
+# and Snakemake does not stat a sheet for every ready run at every choice of jobs.
 
 
 rule simulate:
@@ -10,9 +10,6 @@ rule simulate:
     # to it (the same file, no copy), so a campaign killed at any moment loses no iteration
     # but those after the last checkpoint. working/config.yaml is the config its run was
     # started with: a run of an edited config starts again in an emptied working/.
-    input:
-        sheet=ancient("campaigns/{campaign}/runs.tsv"),
-        definition=ancient("campaigns/{campaign}/campaign.yaml"),
     output:
         config=f"{RESULTS}/{{campaign}}/runs/{{run}}/config.yaml",
         run=f"{RESULTS}/{{campaign}}/runs/{{run}}/run.nc",
