@@ -205,6 +205,15 @@ def _run_state(run_dir: Path) -> tuple[str, object]:
     return "none", None
 
 
+def _ended(work: Path, name: str) -> bool:
+    """Whether run ``name`` has logged its last line (it has finished its iterations, and
+    only its link into place may be missing)."""
+    log = work / "logs/smoke" / name / "run.log"
+    return (
+        log.exists() and re.search(r" finished[^:]*: \d+ iterations", log.read_text()) is not None
+    )
+
+
 @pytest.mark.parametrize(("signum", "seed"), [(signal.SIGTERM, 1), (signal.SIGKILL, 2)])
 def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed):
     """The whole campaign (snakemake and its runs, as a scheduler or a lost node kills a job)
@@ -230,9 +239,12 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
         time.sleep(0.1)
     time.sleep(random.Random(seed).uniform(0.0, 2.0))
     # then at the first moment a run is in progress past its first checkpoint (on a loaded
-    # machine the others may still be building their samples when the random moment comes)
+    # machine the others may still be building their samples when the random moment comes),
+    # not one that has logged its end and is about to be linked into place
     while not any(
-        (d / "working/run.ckpt.npz").exists() and not (d / "run.nc").exists()
+        (d / "working/run.ckpt.npz").exists()
+        and not (d / "run.nc").exists()
+        and not _ended(work, d.name)
         for d in runs.iterdir()
     ):
         assert campaign.poll() is None and time.monotonic() < deadline, "no run to resume"
@@ -240,6 +252,10 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
     os.killpg(campaign.pid, signum)
     campaign.wait(timeout=300)
     before = {d.name: _run_state(d) for d in runs.iterdir()}
+    before = {  # a run that has logged its end and was killed before its link into place
+        name: ("ended", None) if kind == "resumable" and _ended(work, name) else (kind, what)
+        for name, (kind, what) in before.items()
+    }
     kinds = [kind for kind, _ in before.values()]
     assert "finished" in kinds and "resumable" in kinds, before
 
@@ -249,11 +265,14 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
     for name, (kind, what) in before.items():
         if kind == "finished":
             assert _run_state(runs / name) == (kind, what), f"{name} was recomputed"
-        elif kind == "resumable":
+        elif kind in ("resumable", "ended"):
             log = (work / "logs/smoke" / name / "run.log").read_text()
-            assert (
-                f"resuming {Path('results/smoke/runs', name, 'working/run.nc')} at iteration" in log
+            working = Path("results/smoke/runs", name, "working/run.nc")
+            # a run that ended before the kill but was not yet in place is not run again
+            said = (
+                f"resuming {working} at iteration" if kind == "resumable" else "nothing to resume"
             )
+            assert said in log, log[-600:]
             reference = driver.run(
                 resolution.load_config((runs / name / "config.yaml").read_text()),
                 tmp_path / f"{name}.nc",
