@@ -119,7 +119,7 @@ def load(name: str, profile: str, root: Path = ROOT) -> dict:
 
 
 def set_arguments(campaign: dict, profile: str, run: str) -> str:
-    """The ``pfdem defaults`` options of one run (the case profile, the campaign profile's
+    """The ``pfdem run --case`` options of one run (the case profile, the campaign profile's
     overrides, then the run's row), each shell-quoted: sheet values never reach a shell raw."""
     spec, row = campaign["definition"], campaign["runs"][run]
     settings = spec["profiles"][profile]

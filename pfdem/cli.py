@@ -34,16 +34,11 @@ log = logging.getLogger("pfdem")
 
 
 def cmd_run(args) -> int:
-    config_path = Path(args.config)
-    if not config_path.is_file():
-        raise cfg.ConfigError(f"no config file at {config_path}")
     output, started = Path(args.output), time.time()
-    if args.resume and args.force:
-        raise cfg.ConfigError("--resume keeps the run file, --force replaces it: give one")
     try:
-        config = cfg.with_sample_file_from(load_config(config_path.read_text()), config_path.parent)
+        config = _run_config(args)
         progress = _progress_options(args)
-        if args.resume and driver.resumable(config, output):
+        if args.resume and driver.resumable(config, output, replace=args.force):
             driver.resume(output, **progress)
         else:
             driver.run(config, output, force=args.force, mkdir=args.mkdir, **progress)
@@ -52,13 +47,47 @@ def cmd_run(args) -> int:
         if ckpt.exists() and ckpt.stat().st_mtime >= started:
             command = shlex.join(["pfdem", "resume", str(output)])
             raise KeyboardInterrupt(f"continue with {command}") from None
-        again = shlex.join(
-            ["pfdem", "run", args.config, "-o", args.output]
-            + ["--force"] * args.force
-            + ["--resume"] * args.resume
-        )
+        again = shlex.join(["pfdem", *_run_words(args)])
         raise KeyboardInterrupt(f"before the first checkpoint; start again with {again}") from None
     return 0
+
+
+def _run_config(args) -> cfg.Config:
+    """The config of ``pfdem run``: read from its file (a relative sample file from the file's
+    folder), or resolved like ``pfdem defaults`` prints it (from the current directory), and
+    written to ``--save-config``."""
+    if (args.config is None) == (args.case is None):
+        raise cfg.ConfigError("give a config file or --case CASE (one of the two)")
+    if args.case is None:
+        if args.profile or args.set or args.save_config:
+            raise cfg.ConfigError(
+                "--profile, --set and --save-config go with --case, not with a config file"
+            )
+        path = Path(args.config)
+        if not path.is_file():
+            raise cfg.ConfigError(f"no config file at {path}")
+        return cfg.with_sample_file_from(load_config(path.read_text()), path.parent)
+    config = cfg.with_sample_file_from(resolve(args.case, args.profile, args.set or ()), ".")
+    if args.save_config:
+        Path(args.save_config).write_text(cfg.dumps(config, commented=True))
+    return config
+
+
+def _run_words(args) -> list[str]:
+    """The arguments of this ``pfdem run``, to start it again."""
+    source = [args.config] if args.case is None else ["--case", args.case]
+    source += ["--profile", args.profile] * bool(args.profile and args.case)
+    for assignment in args.set or ():
+        source += ["--set", assignment]
+    source += ["--save-config", args.save_config] * bool(args.save_config and args.case)
+    return [
+        "run",
+        *source,
+        "-o",
+        args.output,
+        *["--force"] * args.force,
+        *["--resume"] * args.resume,
+    ]
 
 
 def cmd_resume(args) -> int:
@@ -255,9 +284,32 @@ def parser() -> argparse.ArgumentParser:
         help="run a case from a config file",
         description=f"Run one case from a resolved YAML config file. {PROGRESS_HELP}",
     )
-    run.add_argument("config", help="YAML config (see 'pfdem defaults CASE')")
+    run.add_argument("config", nargs="?", help="YAML config (see 'pfdem defaults CASE')")
+    run.add_argument(
+        "--case",
+        choices=sorted(cases.available()),
+        help="instead of a config file, the config 'pfdem defaults CASE' prints with the same "
+        "--profile and --set, resolved in this process",
+    )
+    run.add_argument("--profile", help="with --case: as in 'pfdem defaults'")
+    run.add_argument(
+        "--set",
+        action="append",
+        metavar="SECTION.KEY=VALUE",
+        help="with --case: as in 'pfdem defaults'",
+    )
+    run.add_argument(
+        "--save-config",
+        metavar="FILE",
+        help="with --case: write the resolved config to FILE (as 'pfdem defaults' prints it)",
+    )
     run.add_argument("-o", "--output", required=True, help="run file to write (netCDF4)")
-    run.add_argument("--force", action="store_true", help="overwrite an existing run file")
+    run.add_argument(
+        "--force",
+        action="store_true",
+        help="overwrite an existing run file; with --resume, replace a run of another config "
+        "instead of refusing it",
+    )
     run.add_argument(
         "--mkdir",
         action="store_true",
@@ -267,7 +319,8 @@ def parser() -> argparse.ArgumentParser:
         "--resume",
         action="store_true",
         help="if the run file holds a checkpointed run of this config, continue it (a finished "
-        "run is left as it is); a run of another config is refused (the campaigns' mode)",
+        "run is left as it is); a run of another config is refused, or replaced with --force "
+        "(the campaigns' mode)",
     )
     run.set_defaults(func=cmd_run)
 

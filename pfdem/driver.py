@@ -367,9 +367,10 @@ def start(case, config: cfg.Config, state, run_path: Path, timings: dict[str, fl
     _checkpoint(checkpoint_path(run_path), state, config_yaml, run_path)
 
 
-def resumable(config: cfg.Config, run_path: Path) -> bool:
+def resumable(config: cfg.Config, run_path: Path, replace: bool = False) -> bool:
     """Whether ``run_path`` holds a checkpointed run of ``config`` (``pfdem run --resume``
-    continues it); a checkpointed run of another config is refused, not replaced."""
+    continues it); a checkpointed run of another config is refused, or with ``replace`` is
+    not resumable (``pfdem run --resume --force`` starts it again)."""
     ckpt = checkpoint_path(run_path)
     if not (run_path.is_file() and ckpt.is_file()):
         return False
@@ -377,6 +378,8 @@ def resumable(config: cfg.Config, run_path: Path) -> bool:
     if meta.get("run_file") != run_path.name:
         return False  # not this run file's checkpoint: _check_output says why
     if meta.get("config") != cfg.dumps(config, commented=False):
+        if replace:
+            return False
         raise cfg.ConfigError(
             f"{run_path} holds a run of another config; remove it or use --force to replace it"
         )

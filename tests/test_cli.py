@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import assert_same_records, kill_and_resume, pfdem, rewrite_member
+from conftest import TINY, assert_same_records, kill_and_resume, pfdem, rewrite_member
 
 from pfdem import cli, driver
 from pfdem.io import netcdf
@@ -31,6 +31,33 @@ def test_defaults_run_info(tmp_path, tiny_config):
     info = pfdem("info", str(run)).stdout
     assert "k0" in info
     assert f"preparation   frictionless (initial k0 {float(ds['k0'][0]):.4g}, compacity" in info
+
+
+def test_a_run_of_a_case_resolves_its_config_in_its_own_process(tmp_path, tiny_config):
+    """'pfdem run --case CASE --set ...' keeps in --save-config what 'pfdem defaults' prints
+    and writes the records of 'pfdem run CONFIG'; with --resume a run of another config is
+    refused, and with --resume --force (the campaigns' mode) replaced from iteration 0."""
+    sets = [word for assignment in TINY for word in ("--set", assignment)]
+    saved, by_case, by_file = tmp_path / "saved.yaml", tmp_path / "case.nc", tmp_path / "file.nc"
+    case = ("run", "--case", "disk_dissolution")
+    pfdem(*case, *sets, "--save-config", str(saved), "-o", str(by_case), "-q")
+    assert saved.read_text() == tiny_config.read_text()
+    pfdem("run", str(tiny_config), "-o", str(by_file), "-q")
+    assert_same_records(netcdf.open_run(by_case), netcdf.open_run(by_file))
+    assert netcdf.open_run(by_case).sizes["iteration"] > 3
+    edited = [*sets, "--set", "run.max_iterations=2"]
+    done = pfdem(*case, *edited, "-o", str(by_case), "--resume", "-q", check=False)
+    assert done.returncode == 2 and "holds a run of another config" in done.stderr
+    pfdem(*case, *edited, "-o", str(by_case), "--resume", "--force", "-q")
+    run = netcdf.open_run(by_case)
+    assert run.sizes["iteration"] == 3 and "resumed" not in run.attrs["history"]
+    for args, message in (
+        ((str(tiny_config), "--case", "disk_dissolution"), "give a config file or --case CASE"),
+        ((), "give a config file or --case CASE"),
+        ((str(tiny_config), "--set", "run.seed=1"), "go with --case, not with a config file"),
+    ):
+        done = pfdem("run", *args, "-o", str(tmp_path / "x.nc"), check=False)
+        assert done.returncode == 2 and message in done.stderr.splitlines()[-1], done.stderr
 
 
 def test_relaxations_not_converged_are_counted_or_fail_the_run(tmp_path, tiny_config):

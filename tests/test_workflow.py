@@ -283,7 +283,7 @@ def test_a_killed_campaign_finishes_with_the_same_command(tmp_path, signum, seed
 
 def test_a_run_of_an_edited_campaign_starts_again(tmp_path):
     """A campaign profile edited after its run finished (another run.max_iterations): the run
-    is computed again from iteration 0 in an emptied working/, not refused nor resumed."""
+    is computed again from iteration 0 in place of the old one, not refused nor resumed."""
     work = _small_campaign(tmp_path, rows=1, **{"run.max_iterations": 3})
     assert snakemake(*CAMPAIGN, cwd=work).returncode == 0
     path = work / "campaigns/smoke/campaign.yaml"
