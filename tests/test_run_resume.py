@@ -13,6 +13,8 @@ from pfdem.io import netcdf
 
 
 def test_resume_mode_starts_resumes_and_refuses_another_config(tmp_path, tiny_config):
+    """--resume continues or leaves a run of its config, refuses one of another, and with
+    --force replaces it from iteration 0."""
     run = tmp_path / "run.nc"
     pfdem("run", str(tiny_config), "-o", str(run), "--resume", "-q")
     iterations = netcdf.open_run(run).sizes["iteration"] - 1
@@ -27,12 +29,9 @@ def test_resume_mode_starts_resumes_and_refuses_another_config(tmp_path, tiny_co
         f"pfdem: error: {run} holds a run of another config; remove it or "
         "use --force to replace it\n"
     )
-    assert (
-        pfdem(
-            "run", str(tiny_config), "-o", str(run), "--resume", "--force", check=False
-        ).returncode
-        == 2
-    )
+    pfdem("run", str(other), "-o", str(run), "--resume", "--force", "-q")  # replaced
+    replaced = netcdf.open_run(run)
+    assert "seed: 1" in replaced.attrs["config"] and "resumed" not in replaced.attrs["history"]
 
 
 def test_sigterm_checkpoints_the_run_and_resume_mode_continues_it(tmp_path, tiny_config):
