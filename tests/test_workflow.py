@@ -316,7 +316,10 @@ def test_on_slurm_a_run_three_time_limits_long_finishes_across_jobs(tmp_path):
     the machine's pace may change: six minutes keep three jobs sure). Its iterations are
     counted from the pace of a timed run here, so that it lasts that long on this machine.
     Takes 8 to 12 minutes."""
-    sets = {"case_params.radius_step": 0.0001, "case_params.target_dissolved": 0.99}
+    # steps small enough that no machine's count of iterations comes near the end of the
+    # dissolution, where each relaxation takes many more DEM steps than the timed ones (with
+    # steps of 1e-4, a fast CPU's 12 000 iterations reached 99 % dissolved at 4 s each)
+    sets = {"case_params.radius_step": 0.00001, "case_params.target_dissolved": 0.99}
     config = tmp_path / "timed.yaml"
     config.write_text(
         cfg.dumps(
@@ -360,6 +363,7 @@ def test_on_slurm_a_run_three_time_limits_long_finishes_across_jobs(tmp_path):
     (run_file,) = (work / "results/smoke/runs").glob("*/run.nc")
     run = netcdf.open_run(run_file)
     assert run.sizes["iteration"] == iterations + 1  # finished (far from its target_dissolved)
+    assert run["dissolved_fraction"].values[-1] < 0.5
     resumed = [
         int(line.split("resumed at iteration ")[1].split(",")[0])
         for line in run.attrs["history"].splitlines()
