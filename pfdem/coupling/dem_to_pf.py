@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage, spatial
 
-from pfdem.geometry import polygon
+from pfdem.geometry import libm, polygon
 from pfdem.geometry.inside import signed_distance, signed_distance_lattice
 
 
@@ -45,7 +45,7 @@ def cosine_profile(s: np.ndarray, width: float) -> np.ndarray:
 def star_shaped(vertices: np.ndarray) -> bool:
     """True when every ray from the origin crosses the polygon ``(V, 2)`` m exactly once,
     i.e. the vertex polar angles increase monotonically round one turn."""
-    theta = np.arctan2(vertices[:, 1], vertices[:, 0])
+    theta = libm.arctan2(vertices[:, 1], vertices[:, 0])
     step = np.mod(np.diff(np.append(theta, theta[0])), 2 * np.pi)
     return bool(np.all(step > 0) and np.all(step < np.pi) and abs(step.sum() - 2 * np.pi) < 1e-9)
 
@@ -62,7 +62,7 @@ def boundary_radius(vertices: np.ndarray, theta: np.ndarray) -> np.ndarray:
     -------
     (...) float, m — the exact ray–edge intersection distance.
     """
-    angles = np.mod(np.arctan2(vertices[:, 1], vertices[:, 0]), 2 * np.pi)
+    angles = np.mod(libm.arctan2(vertices[:, 1], vertices[:, 0]), 2 * np.pi)
     start = int(np.argmin(angles))
     ring = np.roll(vertices, -start, axis=0)
     ring_angles = np.roll(angles, -start)
@@ -106,7 +106,7 @@ def rebuild(
         body = outline - centre
         if method == "radial" and star_shaped(body):
             rel = points - centre
-            theta = np.arctan2(rel[:, 1], rel[:, 0])
+            theta = libm.arctan2(rel[:, 1], rel[:, 0])
             s = np.hypot(rel[:, 0], rel[:, 1]) - boundary_radius(body, theta)
         elif lattice is not None:
             s = signed_distance_lattice(outline, *lattice, limit=0.5 * width).ravel()

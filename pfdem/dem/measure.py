@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pfdem.dem.walls import LEFT, RIGHT, TOP, box
-from pfdem.geometry import polygon
+from pfdem.geometry import libm, polygon
 from pfdem.state import DISK, DISSOLVABLE, Contacts, Grains, Walls
 
 
@@ -53,8 +53,8 @@ def grain_areas(grains: Grains) -> np.ndarray:
 def lens_area(r1: np.ndarray, r2: np.ndarray, delta: np.ndarray) -> np.ndarray:
     """Area (m²) shared by circles of radii r1, r2 (m) overlapping by δ (m)."""
     d = np.maximum(r1 + r2 - delta, np.abs(r1 - r2))
-    a1 = r1**2 * np.arccos(np.clip((d**2 + r1**2 - r2**2) / (2 * d * r1), -1.0, 1.0))
-    a2 = r2**2 * np.arccos(np.clip((d**2 + r2**2 - r1**2) / (2 * d * r2), -1.0, 1.0))
+    a1 = r1**2 * libm.arccos(np.clip((d**2 + r1**2 - r2**2) / (2 * d * r1), -1.0, 1.0))
+    a2 = r2**2 * libm.arccos(np.clip((d**2 + r2**2 - r1**2) / (2 * d * r2), -1.0, 1.0))
     heron = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)
     tri = 0.5 * np.sqrt(np.maximum(heron, 0.0))
     return a1 + a2 - tri
@@ -63,7 +63,7 @@ def lens_area(r1: np.ndarray, r2: np.ndarray, delta: np.ndarray) -> np.ndarray:
 def cap_area(r: np.ndarray, delta: np.ndarray) -> np.ndarray:
     """Area (m²) of the circular segment of height δ (m) cut from a circle of radius r (m)."""
     h = np.clip(delta, 0.0, 2 * r)
-    return r**2 * np.arccos(1.0 - h / r) - (r - h) * np.sqrt(np.maximum(2 * r * h - h * h, 0.0))
+    return r**2 * libm.arccos(1.0 - h / r) - (r - h) * np.sqrt(np.maximum(2 * r * h - h * h, 0.0))
 
 
 def measure(

@@ -82,7 +82,7 @@ def class_counts(n: int, fractions: np.ndarray) -> np.ndarray:
         raise ValueError(f"class fractions must be ≥ 0 and sum to 1, got {fractions.tolist()}")
     exact = n * fractions
     counts = np.floor(exact).astype(int)
-    counts[np.argsort(counts - exact)[: n - counts.sum()]] += 1
+    counts[np.argsort(counts - exact, kind="stable")[: n - counts.sum()]] += 1  # ties: first class
     return counts
 
 

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from pfdem.geometry import libm
+
 
 def as_batch(vertices: np.ndarray, name: str = "vertices") -> np.ndarray:
     """Check polygons ``(..., V, 2)`` m and return them as a contiguous float ``(G, V, 2)`` batch.
@@ -211,7 +213,7 @@ def turning(vertices: np.ndarray) -> np.ndarray:
     before = v - np.roll(v, 1, axis=-2)
     after = np.roll(v, -1, axis=-2) - v
     cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
-    return np.arctan2(cross, (before * after).sum(axis=-1))
+    return libm.arctan2(cross, (before * after).sum(axis=-1))
 
 
 def resample(contour: np.ndarray, n_vertices: int) -> np.ndarray:
@@ -230,7 +232,7 @@ def resample(contour: np.ndarray, n_vertices: int) -> np.ndarray:
     seg = np.linalg.norm(np.diff(closed, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     c = centroid(pts)
-    start_angle = np.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0])
+    start_angle = libm.arctan2(pts[:, 1] - c[1], pts[:, 0] - c[0])
     start = s[np.argmin(np.mod(start_angle, 2 * np.pi))]
     targets = np.mod(start + s[-1] * np.arange(n_vertices) / n_vertices, s[-1])
     x = np.interp(targets, s, closed[:, 0])

@@ -32,6 +32,7 @@ import numpy as np
 import scipy.fft
 from numba import njit, prange
 
+from pfdem.geometry import libm
 from pfdem.phasefield.mesh import Diffusion
 
 RKC_DAMPING = 2.0 / 13.0
@@ -118,7 +119,7 @@ def largest_change(new, old):
 
 def diffusion_factor(eigenvalues: np.ndarray, rate: float, tau: float) -> np.ndarray:
     """exp(−τ·Lκ·λ) for the DCT-I modes; ``rate`` = Lκ (m²/s), eigenvalues (ny, nx) 1/m²."""
-    return np.exp(-tau * rate * eigenvalues)
+    return libm.exp(-tau * rate * eigenvalues)
 
 
 def diffuse_eta(eta_image: np.ndarray, factor: np.ndarray) -> np.ndarray:
