@@ -264,6 +264,7 @@ def polygon_pair(
         kept_slot, kept_edge = (0, win) if win < nv else (3, win - nv)
         ux, uy = _plane_normal(enorm, i, j, kept_slot == 3, kept_edge, cr, sr)
     else:
+        kept_slot = kept_edge = 0  # assigned on every path (below)
         ux, uy = unrotate(ci, si, nx, ny)
         ka = _support(shape, i, ux, uy, ka)
         dx, dy = against(cr, sr, ux, uy)
@@ -274,7 +275,11 @@ def polygon_pair(
             px, py = 0.5 * (shape[i, ka, 0] + bx), 0.5 * (shape[i, ka, 1] + by)
             px, py = place(pix, piy, ci, si, px, py)
             return d, nx, ny, px, py, ka, kb, 1.0, 0.0, -1, 0.0
-    count = best_slot = best_edge = best_row = total = 0
+    # Every local has a value on every path before its use (first_i, first_j, the kept
+    # edge, top and w): numba's parallel passes take a local that may be unassigned for a value
+    # from outside the parallel loop of step._pairs, and then copy every statement it depends
+    # on, each with the whole scope, in several passes (a fifth of the kernels' compile time)
+    count = best_slot = best_edge = best_row = total = first_i = first_j = 0
     straight = settled = False
     best = best_qx = best_qy = np.inf
     best_var = 0.0
@@ -354,6 +359,7 @@ def polygon_pair(
                 o, ho, side = (kn, hn, 1) if near_n else (kp, hp, 0)
                 simple = not (near_n and near_p)
                 simple = simple and corner[g, deep, side] == o and corner[g, o, 1 - side] == deep
+                top = w = 0.0  # assigned on every path (above)
                 if simple:
                     top, w = _soft_pair(h, ho, tau)
                     oo = corner[g, o, side]
