@@ -86,20 +86,18 @@ def build_pairs(pos, bound, skin, limit, old):
         np.zeros(p),
         np.zeros((p, 2)),
     )
-    # the history of the pairs that stay, found by walking both sorted lists
-    old_key = old.first * g + old.second
-    kept_old, kept_new = np.empty(old_key.shape[0], np.int64), np.empty(old_key.shape[0], np.int64)
-    kept, m = 0, 0
-    for q in range(old_key.shape[0]):
-        while m < p and key[m] < old_key[q]:
+    # the history of the pairs that stay, found by walking both sorted lists (element by
+    # element: numba compiles each fancy-indexed copy of a field for seconds)
+    m = 0
+    for q in range(old.first.shape[0]):
+        old_key = old.first[q] * g + old.second[q]
+        while m < p and key[m] < old_key:
             m += 1
-        if m < p and key[m] == old_key[q]:
-            kept_old[kept], kept_new[kept] = q, m
-            kept += 1
-    src, dst = kept_old[:kept], kept_new[:kept]
-    new.spring[dst], new.normal[dst] = old.spring[src], old.normal[src]
-    new.support_first[dst] = old.support_first[src]
-    new.support_second[dst] = old.support_second[src]
-    new.active[dst], new.overlap[dst] = old.active[src], old.overlap[src]
-    new.kept_plane[dst], new.kept_gap[dst] = old.kept_plane[src], old.kept_gap[src]
+        if m < p and key[m] == old_key:
+            new.spring[m] = old.spring[q]
+            new.normal[m, 0], new.normal[m, 1] = old.normal[q, 0], old.normal[q, 1]
+            new.support_first[m] = old.support_first[q]
+            new.support_second[m] = old.support_second[q]
+            new.active[m], new.overlap[m] = old.active[q], old.overlap[q]
+            new.kept_plane[m], new.kept_gap[m] = old.kept_plane[q], old.kept_gap[q]
     return new, worst, count[worst] if full else 0
