@@ -74,12 +74,13 @@ def _run_config(args) -> cfg.Config:
 
 
 def _run_words(args) -> list[str]:
-    """The arguments of this ``pfdem run``, to start it again."""
+    """The arguments of this ``pfdem run``, to start it again (its options already checked
+    by :func:`_run_config`)."""
     source = [args.config] if args.case is None else ["--case", args.case]
-    source += ["--profile", args.profile] * bool(args.profile and args.case)
+    source += ["--profile", args.profile] * bool(args.profile)
     for assignment in args.set or ():
         source += ["--set", assignment]
-    source += ["--save-config", args.save_config] * bool(args.save_config and args.case)
+    source += ["--save-config", args.save_config] * bool(args.save_config)
     return [
         "run",
         *source,
