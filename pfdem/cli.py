@@ -6,7 +6,7 @@ iterations and a checkpoint ``RUN.ckpt.npz`` every ``run.checkpoint_every`` iter
 ``pfdem resume RUN.nc`` continues from that checkpoint with the config stored in the run file.
 ``pfdem export RUN.nc --vtk DIR`` writes the snapshots as a ParaView series
 (:mod:`pfdem.io.vtk`). ``pfdem compile`` fills numba's cache of the compiled kernels, which
-the first run of an installation would otherwise fill (2 to 4 min on 2 cores).
+the first run of an installation would otherwise fill (1.5 to 3 min).
 The runs themselves are :mod:`pfdem.driver`'s, the configs :mod:`pfdem.resolution`'s; this
 module reads the arguments, sets up logging and turns an error into one line.
 """
@@ -378,7 +378,7 @@ def parser() -> argparse.ArgumentParser:
         help="compile the numba kernels into their cache ahead of the first run",
         description="Compile and cache the numba kernels (one iteration of each built-in "
         "case, at its smallest, in a temporary folder), so that no later run waits for them; "
-        "2 to 4 min on 2 cores, once per installation.",
+        "1.5 to 3 min, once per installation.",
     )
     compile_.set_defaults(func=cmd_compile)
     return top

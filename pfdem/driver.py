@@ -479,8 +479,8 @@ def _announce_compilation() -> None:
     """Say so when the run will first compile the numba kernels (an empty cache)."""
     if not kernels.cached():
         log.info(
-            "compiling the numba kernels, once for this installation: 2 to 4 min on 2 cores "
-            "before the first output ('pfdem compile' does it ahead)"
+            "compiling the numba kernels, once for this installation: 1.5 to 3 min before the "
+            "first output ('pfdem compile' does it ahead)"
         )
 
 
